@@ -23,6 +23,9 @@ enum Command {
         /// Override a scene key: --set scheme.resolution=800 (TOML value syntax).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         set: Vec<String>,
+        /// Remove a scene key after the --set ones: --unset integrator.cfl.
+        #[arg(long = "unset", value_name = "KEY.PATH")]
+        unset: Vec<String>,
         /// Output folder (default out/<name>).
         #[arg(long)]
         out: Option<std::path::PathBuf>,
@@ -37,6 +40,9 @@ enum Command {
         /// Override a scene key, as for `run`.
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         set: Vec<String>,
+        /// Remove a scene key, as for `run`.
+        #[arg(long = "unset", value_name = "KEY.PATH")]
+        unset: Vec<String>,
     },
     /// Regenerate the report (paper/report.md and its figures) from runs and studies.
     Paper {
@@ -64,6 +70,16 @@ enum Command {
     },
 }
 
+/// The `--set` arguments followed by the `--unset` ones, as the one ordered list scenes take.
+fn with_unset(mut set: Vec<String>, unset: &[String]) -> Vec<String> {
+    set.extend(
+        unset
+            .iter()
+            .map(|k| pmol::scene::overrides::unset_argument(k)),
+    );
+    set
+}
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -71,15 +87,18 @@ fn main() {
         Command::Run {
             scene,
             set,
+            unset,
             out,
             force,
         } => pmol::cli::run::run(&pmol::cli::run::RunArgs {
             scene,
-            set,
+            set: with_unset(set, &unset),
             out,
             force,
         }),
-        Command::Check { scene, set } => pmol::cli::check::run(&scene, &set),
+        Command::Check { scene, set, unset } => {
+            pmol::cli::check::run(&scene, &with_unset(set, &unset))
+        }
         Command::Paper { out, tiny, force } => {
             pmol::cli::paper::run(&pmol::cli::paper::PaperArgs { out, tiny, force })
         }

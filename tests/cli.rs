@@ -206,6 +206,14 @@ fn invalid_scenes_exit_non_zero_with_the_message_and_no_panic() {
             &["--set", "scheme.kind=lbm"],
             "unknown scheme 'lbm'; expected one of: fv, sph, fvpm, kpm",
         ),
+        (
+            &["--unset", "integrator.cfll"],
+            "--unset integrator.cfll: there is no 'integrator.cfll' to unset",
+        ),
+        (
+            &["--set", "integrator.rtol=1e-6"],
+            "rtol/atol cannot be combined with cfl or dt",
+        ),
     ];
     for command in ["run", "check"] {
         for (sets, expected) in cases {
@@ -254,6 +262,25 @@ fn check_explains_the_layout_step_and_cost() {
     // Stable step at t = 0: Δx / max(|u| + c) = (1/200) / √1.4 (the left state has c = √1.4),
     // so ⌈0.2 / (0.5 · Δt)⌉ = ⌈80 √1.4⌉ = 95 steps.
     assert!(text.contains("× 95 steps"), "{text}");
+}
+
+#[test]
+fn unset_removes_a_key_of_the_scene_so_another_can_replace_it() {
+    // sod_fv.toml steps at cfl = 0.5 with rk4; an adaptive method needs rtol in place of cfl.
+    let output = pmol(&[
+        "check",
+        "scenes/sod_fv.toml",
+        "--set",
+        "integrator.method=tsit45",
+        "--set",
+        "integrator.rtol=1e-6",
+        "--unset",
+        "integrator.cfl",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("rtol"), "{text}");
+    assert!(!text.contains("cfl 0.5"), "{text}");
 }
 
 #[test]

@@ -73,7 +73,21 @@ pub(crate) struct Counters {
     pub rhs: Cell<usize>,
     pub jvp: Cell<usize>,
     pub jacobians: Cell<usize>,
+    /// Evaluations whose output had a NaN or infinite entry (see [`NONFINITE_STAND_IN`]).
+    pub nonfinite_rhs: Cell<usize>,
 }
+
+/// What a NaN or ±∞ entry of F(x) is replaced by before diffsol sees it (with the sign of an
+/// infinity; NaN becomes +).
+///
+/// diffsol's explicit Runge–Kutta stages are formed by a product over *all* stage columns, so a
+/// NaN left in one column by a rejected attempt (a step far too large, whose stage states
+/// overflowed) survives as 0·NaN = NaN into every later attempt: the solver then fails every
+/// error test at t = 0 however small the step (seen on Sod with tsit45 at rtol = 1e-4). A large
+/// *finite* stand-in makes the error estimate huge instead, so the step is rejected and
+/// shrunk as it should be; 1e100 leaves room for the squares of the error norm (≈ 1e200 /
+/// tol²) without overflow. An accepted step never contains it: its error would be ≈ 1e100.
+pub const NONFINITE_STAND_IN: f64 = 1e100;
 
 struct Scratch {
     seed: Vec<f64>,
@@ -123,6 +137,20 @@ impl<'s, S: SemiDiscreteSystem + ?Sized> DiffsolEquations<'s, S> {
     pub(crate) fn eval_rhs(&self, t: f64, x: &[f64], y: &mut [f64]) {
         self.counters.rhs.set(self.counters.rhs.get() + 1);
         self.system.borrow_mut().rhs(t, x, y);
+        let mut replaced = false;
+        for v in y.iter_mut().filter(|v| !v.is_finite()) {
+            *v = if *v == f64::NEG_INFINITY {
+                -NONFINITE_STAND_IN
+            } else {
+                NONFINITE_STAND_IN
+            };
+            replaced = true;
+        }
+        if replaced {
+            self.counters
+                .nonfinite_rhs
+                .set(self.counters.nonfinite_rhs.get() + 1);
+        }
     }
 
     /// `jv = J v`, analytic when the system has it, else the forward difference documented on

@@ -15,7 +15,9 @@ use diffsol::{
 };
 use serde::Serialize;
 
-use crate::diffsol_adapter::{as_mut_slice, as_slice, DiffsolEquations, Mat, Vec64};
+use crate::diffsol_adapter::{
+    as_mut_slice, as_slice, DiffsolEquations, Mat, Vec64, NONFINITE_STAND_IN,
+};
 use crate::explicit::{ExplicitMethod, ExplicitStepper};
 use crate::leapfrog::Leapfrog;
 use crate::method::Method;
@@ -439,45 +441,61 @@ where
         work: vec![0.0; n],
     };
     let t0 = cfg.t0;
-    let final_state = match cfg.method {
-        Method::Bdf => {
-            let state = problem.bdf_state::<Ls>().map_err(|e| solver_error(t0, e))?;
-            driver.drive(
-                state,
-                |p, s| p.bdf_solver::<Ls>(s),
-                BdfState::new_from_common,
-            )?
-        }
-        Method::TrBdf2 => {
-            let tableau = diffsol::Tableau::tr_bdf2();
-            let state = problem
-                .rk_state_and_consistent::<Ls>(&tableau)
-                .map_err(|e| solver_error(t0, e))?;
-            driver.drive(
-                state,
-                |p, s| p.tr_bdf2_solver::<Ls>(s),
-                RkState::new_from_common,
-            )?
-        }
-        Method::Esdirk34 => {
-            let tableau = diffsol::Tableau::esdirk34();
-            let state = problem
-                .rk_state_and_consistent::<Ls>(&tableau)
-                .map_err(|e| solver_error(t0, e))?;
-            driver.drive(
-                state,
-                |p, s| p.esdirk34_solver::<Ls>(s),
-                RkState::new_from_common,
-            )?
-        }
-        Method::Tsit45 => {
-            let state = problem
-                .rk_state(&diffsol::Tableau::tsit45())
-                .map_err(|e| solver_error(t0, e))?;
-            driver.drive(state, |p, s| p.tsit45_solver(s), RkState::new_from_common)?
-        }
-        m => return Err(RunError::Config(format!("{m} is not a diffsol method"))),
+    let mut solve = || -> Result<Vec<f64>, RunError> {
+        Ok(match cfg.method {
+            Method::Bdf => {
+                let state = problem.bdf_state::<Ls>().map_err(|e| solver_error(t0, e))?;
+                driver.drive(
+                    state,
+                    |p, s| p.bdf_solver::<Ls>(s),
+                    BdfState::new_from_common,
+                )?
+            }
+            Method::TrBdf2 => {
+                let tableau = diffsol::Tableau::tr_bdf2();
+                let state = problem
+                    .rk_state_and_consistent::<Ls>(&tableau)
+                    .map_err(|e| solver_error(t0, e))?;
+                driver.drive(
+                    state,
+                    |p, s| p.tr_bdf2_solver::<Ls>(s),
+                    RkState::new_from_common,
+                )?
+            }
+            Method::Esdirk34 => {
+                let tableau = diffsol::Tableau::esdirk34();
+                let state = problem
+                    .rk_state_and_consistent::<Ls>(&tableau)
+                    .map_err(|e| solver_error(t0, e))?;
+                driver.drive(
+                    state,
+                    |p, s| p.esdirk34_solver::<Ls>(s),
+                    RkState::new_from_common,
+                )?
+            }
+            Method::Tsit45 => {
+                let state = problem
+                    .rk_state(&diffsol::Tableau::tsit45())
+                    .map_err(|e| solver_error(t0, e))?;
+                driver.drive(state, |p, s| p.tsit45_solver(s), RkState::new_from_common)?
+            }
+            m => return Err(RunError::Config(format!("{m} is not a diffsol method"))),
+        })
     };
+    let nonfinite = |e: RunError| match e {
+        RunError::Solver { t, message } if problem.eqn.counters.nonfinite_rhs.get() > 0 => {
+            RunError::Solver {
+                t,
+                message: format!(
+                    "{message} (the right-hand side returned NaN or ±∞ in {} evaluations, \
+                     replaced by ±{NONFINITE_STAND_IN:e} so that those steps were rejected)",
+                    problem.eqn.counters.nonfinite_rhs.get()
+                ),
+            }
+        }
+        other => other,
+    };
+    let final_state = solve().map_err(nonfinite)?;
     let mut stats = driver.stats;
     let counters = &problem.eqn.counters;
     stats.rhs_evals = counters.rhs.get();

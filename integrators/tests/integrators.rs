@@ -530,3 +530,62 @@ fn coloured_finite_difference_jacobian_drives_the_implicit_methods() {
         );
     }
 }
+
+/// y' = −k y, whose right-hand side, like an Euler flux at negative pressure, has no value
+/// outside |y| ≤ 1.5 (it returns NaN there). A first step far beyond the stability limit sends
+/// the stages out of that domain.
+struct DecayWithDomain {
+    k: f64,
+}
+impl SemiDiscreteSystem for DecayWithDomain {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
+        dxdt[0] = if x[0].abs() <= 1.5 {
+            -self.k * x[0]
+        } else {
+            f64::NAN
+        };
+    }
+}
+
+#[test]
+fn adaptive_methods_reject_steps_whose_stages_leave_the_rhs_domain() {
+    // Before the NaN stand-in of the diffsol adapter, tsit45 failed 40 error tests at t = 0
+    // here: the NaN of the first attempt stayed in its stage buffer for every later attempt.
+    for method in [Method::Tsit45, Method::Bdf, Method::Esdirk34] {
+        let mut cfg = adaptive(method, 1e-6, 0.05);
+        cfg.control = StepControl::Adaptive {
+            rtol: 1e-6,
+            atol: 1e-9,
+            initial_dt: Some(1.0),
+        };
+        let mut x = vec![1.0];
+        let stats = run(&mut DecayWithDomain { k: 100.0 }, &mut x, &cfg, &mut ())
+            .unwrap_or_else(|e| panic!("{method}: {e}"));
+        let exact = (-5.0f64).exp();
+        assert!(
+            (x[0] - exact).abs() < 1e-4 * exact,
+            "{method}: y = {}, exact {exact}",
+            x[0]
+        );
+        assert!(
+            stats.rejected_steps >= 1,
+            "{method}: the first step must be rejected"
+        );
+    }
+}
+
+#[test]
+fn a_right_hand_side_that_is_never_finite_fails_with_a_message_that_says_so() {
+    let mut cfg = adaptive(Method::Tsit45, 1e-6, 1.0);
+    cfg.control = StepControl::Adaptive {
+        rtol: 1e-6,
+        atol: 1e-9,
+        initial_dt: Some(0.1),
+    };
+    let mut x = vec![2.0];
+    let error = run(&mut DecayWithDomain { k: 1.0 }, &mut x, &cfg, &mut ()).unwrap_err();
+    assert!(error.to_string().contains("returned NaN or ±∞"), "{error}");
+}

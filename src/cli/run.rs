@@ -1,4 +1,4 @@
-//! `pmol run SCENE [--set key.path=value ...] [--out DIR] [--force]`: runs a scene and writes
+//! `pmol run SCENE [--set key.path=value ...] [--unset key.path ...] [--out DIR] [--force]`: runs a scene and writes
 //! `final.csv`, `final.vtk`, `snapshot_<k>.csv` / `snapshot_<k>.vtk` at the scene's output times
 //! and `summary.json` to DIR (default `out/<name>`).
 

@@ -29,7 +29,10 @@ impl fmt::Display for SceneError {
             Self::Parse { path, message } => {
                 write!(f, "{}: {}", path.display(), message.trim_end())
             }
-            Self::Override { argument, message } => write!(f, "--set {argument}: {message}"),
+            Self::Override { argument, message } => match argument.strip_prefix('-') {
+                Some(path) => write!(f, "--unset {path}: {message}"),
+                None => write!(f, "--set {argument}: {message}"),
+            },
             Self::Invalid { path, message } => write!(f, "{}: {message}", path.display()),
             Self::UnsupportedEffect { scheme, effect } => {
                 write!(

@@ -3,7 +3,7 @@
 //! Every table refuses keys it does not know (`deny_unknown_fields`), so a misspelt key is an
 //! error that names it and the file, never a silently ignored setting. Values given on the
 //! command line with `--set key.path=value` are merged into the file before it is read and are
-//! checked the same way.
+//! checked the same way; `--unset key.path` removes a key of the file (an error if it has none).
 //!
 //! ```toml
 //! name = "sod"                     # required; default output folder is out/<name>

@@ -162,7 +162,13 @@ impl Scene {
         } else {
             let mut tree = toml::Value::Table(text.parse::<toml::Table>().map_err(parse_error)?);
             for argument in overrides {
-                overrides::apply(&mut tree, argument)?;
+                overrides::apply(&mut tree, argument).map_err(|e| match e {
+                    SceneError::Override { argument, message } => SceneError::Override {
+                        argument,
+                        message: format!("{message} (scene {})", path.display()),
+                    },
+                    other => other,
+                })?;
             }
             tree.try_into().map_err(parse_error)?
         };

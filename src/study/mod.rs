@@ -22,6 +22,11 @@
 //! [[setups]]                        # and/or an explicit list; crossed with the sweep
 //! "integrator.method" = "rk4"
 //!
+//! [[setups]]                        # `unset` removes keys of the base scene (here its cfl)
+//! "integrator.method" = "bdf"
+//! "integrator.rtol" = 1e-6
+//! unset = ["integrator.cfl"]
+//!
 //! [stability]                       # optional: bisect the largest stable value of `key`
 //! key = "integrator.cfl"
 //! lo = 0.05                         # a stable value
@@ -91,12 +96,22 @@ pub struct Setup {
     pub overrides: Vec<(String, Value)>,
 }
 
+/// The reserved key of `[base]` and `[[setups]]` that lists scene keys to remove.
+pub const UNSET_KEY: &str = "unset";
+
 impl Setup {
-    /// The overrides as `--set` arguments.
+    /// The overrides as scene arguments: `key=value`, or `-key` for a key to remove (see
+    /// [`overrides`](crate::scene::overrides)).
     pub fn arguments(&self) -> Vec<String> {
         self.overrides
             .iter()
-            .map(|(k, v)| format!("{k}={v}"))
+            .map(|(k, v)| {
+                if k.starts_with('-') {
+                    k.clone()
+                } else {
+                    format!("{k}={v}")
+                }
+            })
             .collect()
     }
 
@@ -157,7 +172,7 @@ impl Study {
             }
         }
         let scene_path = path.parent().unwrap_or(Path::new(".")).join(&file.scene);
-        let setups = expand(&file);
+        let setups = expand(&file).map_err(|e| format!("{}: {e}", path.display()))?;
         if setups.is_empty() {
             return Err(format!("{}: the study has no setup", path.display()));
         }
@@ -170,21 +185,41 @@ impl Study {
     }
 }
 
-/// base × (explicit setups, or one empty setup) × the product of the sweep lists, in the order
-/// of the keys as sorted and the values as written.
-fn expand(file: &StudyFile) -> Vec<Setup> {
-    let base: Vec<(String, Value)> = file
-        .base
+/// The entries of a `[base]` or `[[setups]]` table as overrides: each key set, then each key
+/// of its `unset` list removed (as `-key`, valued `true`).
+fn table_overrides(table: &BTreeMap<String, Value>) -> Result<Vec<(String, Value)>, String> {
+    let mut sets: Vec<(String, Value)> = table
         .iter()
+        .filter(|(k, _)| k.as_str() != UNSET_KEY)
         .map(|(k, v)| (k.clone(), v.clone()))
         .collect();
+    if let Some(list) = table.get(UNSET_KEY) {
+        let keys = list
+            .as_array()
+            .filter(|a| a.iter().all(Value::is_str))
+            .ok_or_else(|| format!("{UNSET_KEY} must be a list of key paths, not {list}"))?;
+        sets.extend(keys.iter().map(|k| {
+            let path = k.as_str().unwrap_or_default();
+            (
+                crate::scene::overrides::unset_argument(path),
+                Value::Boolean(true),
+            )
+        }));
+    }
+    Ok(sets)
+}
+
+/// base × (explicit setups, or one empty setup) × the product of the sweep lists, in the order
+/// of the keys as sorted and the values as written.
+fn expand(file: &StudyFile) -> Result<Vec<Setup>, String> {
+    let base = table_overrides(&file.base)?;
     let explicit: Vec<Vec<(String, Value)>> = if file.setups.is_empty() {
         vec![Vec::new()]
     } else {
         file.setups
             .iter()
-            .map(|s| s.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
-            .collect()
+            .map(table_overrides)
+            .collect::<Result<_, _>>()?
     };
     let mut product: Vec<Vec<(String, Value)>> = vec![Vec::new()];
     for (key, values) in &file.sweep {
@@ -207,7 +242,7 @@ fn expand(file: &StudyFile) -> Vec<Setup> {
             setups.push(Setup { overrides });
         }
     }
-    setups
+    Ok(setups)
 }
 
 #[cfg(test)]
@@ -247,6 +282,30 @@ scene = "x.toml"
             study.setups[7].value_of("scheme.resolution").as_deref(),
             Some("200")
         );
+    }
+
+    #[test]
+    fn unset_lists_become_removals_after_the_sets() {
+        let text = r#"
+name = "s"
+scene = "x.toml"
+[[setups]]
+"integrator.method" = "bdf"
+"integrator.rtol" = 1e-6
+unset = ["integrator.cfl"]
+"#;
+        let study = Study::from_str(Path::new("s.toml"), text).unwrap();
+        assert_eq!(
+            study.setups[0].arguments(),
+            [
+                "integrator.method=\"bdf\"",
+                "integrator.rtol=0.000001",
+                "-integrator.cfl"
+            ]
+        );
+        let bad = text.replace("[\"integrator.cfl\"]", "\"integrator.cfl\"");
+        let error = Study::from_str(Path::new("s.toml"), &bad).unwrap_err();
+        assert!(error.contains("unset must be a list"), "{error}");
     }
 
     #[test]

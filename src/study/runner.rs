@@ -40,7 +40,10 @@ pub fn run_setup(study: &Study, index: usize, setup: &Setup) -> Record {
         overrides: setup
             .overrides
             .iter()
-            .map(|(k, _)| (k.clone(), setup.value_of(k).unwrap_or_default()))
+            .map(|(k, _)| match k.strip_prefix('-') {
+                Some(removed) => (removed.to_string(), "unset".to_string()),
+                None => (k.clone(), setup.value_of(k).unwrap_or_default()),
+            })
             .collect(),
         x: study
             .file

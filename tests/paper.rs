@@ -22,6 +22,7 @@ fn paper_pipeline_runs_at_tiny_size() {
         "## 2. Sod's shock tube",
         "## 3. What accuracy costs",
         "## 4. Hard cases",
+        "## 5. The stiff low-Mach limit",
     ] {
         assert!(report.contains(heading), "missing {heading}");
     }
@@ -51,4 +52,13 @@ fn paper_pipeline_runs_at_tiny_size() {
         .unwrap();
     assert!((l1 - 2.09e-2).abs() < 1e-3, "{row}");
     assert!(!report.contains("failed:"), "a scene failed:\n{report}");
+    // The low-Mach table has a row per Mach number of the tiny sweep (1, 0.3, 0.1), each with a
+    // cell per integrator of the study.
+    for mach in ["| 1.000 |", "| 0.300 |", "| 0.100 |"] {
+        let row = report
+            .lines()
+            .find(|l| l.starts_with(mach))
+            .unwrap_or_else(|| panic!("no low-Mach row {mach}"));
+        assert_eq!(row.matches(" / ").count(), 2 * 5, "{row}");
+    }
 }

@@ -4,8 +4,10 @@
 //!
 //! Sections: the integrators and the seed's claims about them (measured catalogue, CFL limits on
 //! a real scheme), the shock tube with every scheme that has a `scenes/sod_*.toml`, what accuracy
-//! costs (the work–precision study), and the hard cases (Toro 1–5, Noh, Sedov).
+//! costs (the work–precision study), the hard cases (Toro 1–5, Noh, Sedov, hydrostatic tank)
+//! and the stiff low-Mach limit (the entropy-wave study).
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -243,11 +245,12 @@ pub fn run(args: &PaperArgs) -> Result<String, String> {
     let _ = writeln!(md, "Mass change is relative to the initial mass; with transmissive ends it is the net in/outflow, not a conservation error (periodic conservation is tested to round-off in `tests/`).\n");
     let _ = writeln!(
         md,
-        "| scene | completed | min ρ | min p | mass change | L1(ρ) |\n|---|---|---|---|---|---|"
+        "| scene | scheme | completed | min ρ | min p | mass change | L1(ρ) |\n|---|---|---|---|---|---|---|"
     );
     let mut hard = scenes_matching(scenes, "toro_");
     hard.extend(scenes_matching(scenes, "noh_"));
     hard.extend(scenes_matching(scenes, "sedov_"));
+    hard.extend(scenes_matching(scenes, "hydrostatic_"));
     for path in hard {
         let r = run_scene(&path, &tiny_overrides(&path, args.tiny));
         let done = match &r.error {
@@ -256,8 +259,9 @@ pub fn run(args: &PaperArgs) -> Result<String, String> {
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {:.3e} | {:.3e} | {} | {} |",
+            "| {} | {} | {} | {:.3e} | {:.3e} | {} | {} |",
             r.name,
+            r.kind,
             done,
             r.min_rho,
             r.min_p,
@@ -265,7 +269,111 @@ pub fn run(args: &PaperArgs) -> Result<String, String> {
             opt(r.l1, 3)
         );
     }
+
+    // 5. The stiff low-Mach limit.
+    low_mach_section(&mut md, scenes, args.tiny)?;
+
     let report = args.out.join("report.md");
     std::fs::write(&report, &md).map_err(|e| format!("cannot write {}: {e}", report.display()))?;
     Ok(format!("report written to {}", report.display()))
+}
+
+/// The implicit methods of the low-Mach comparison.
+const IMPLICIT: [&str; 3] = ["bdf", "esdirk34", "tr_bdf2"];
+
+/// Section 5: steps, wall time and L1 against Mach number for every integrator of
+/// `studies/entropy_wave_fv_low_mach.toml`, and the Mach number below which the fastest
+/// implicit method beats the fastest explicit one at every measured point.
+fn low_mach_section(md: &mut String, scenes: &Path, tiny: bool) -> Result<(), String> {
+    let _ = writeln!(md, "\n## 5. The stiff low-Mach limit\n");
+    let mut study = Study::load(&scenes.join("studies/entropy_wave_fv_low_mach.toml"))?;
+    let pressure = |r: &BTreeMap<String, String>| -> Option<f64> {
+        r.get("initial.entropy_wave.p").and_then(|v| v.parse().ok())
+    };
+    if tiny {
+        study.setups.retain(|s| {
+            s.value_of("initial.entropy_wave.p")
+                .and_then(|v| v.parse::<f64>().ok())
+                .is_some_and(|p| p <= 100.0)
+        });
+    }
+    let records = run_all(&study, &|_| {})?;
+    let _ = writeln!(
+        md,
+        "*Claim (seed, sec. 2):* as the Mach number goes to zero the particle system becomes stiff, \
+         so explicit integrators need ever smaller steps. Measured on the simplest flow that has \
+         it, an entropy wave carried once through a periodic interval (grid FV, {} unknowns, \
+         `scenes/studies/entropy_wave_fv_low_mach.toml`): explicit methods at CFL 0.5, adaptive \
+         ones at rtol = 1e-5. Each cell: steps / wall time [s] / L1(ρ) against the exact \
+         ρ(x − t, 0).\n",
+        records.first().map_or(0, |r| r.n)
+    );
+    let mut methods: Vec<String> = records.iter().map(|r| r.family.clone()).collect();
+    methods.dedup();
+    let mut machs: Vec<f64> = records
+        .iter()
+        .filter_map(|r| pressure(&r.overrides))
+        .map(|p| 1.0 / p.sqrt())
+        .collect();
+    machs.sort_by(|a, b| b.total_cmp(a));
+    machs.dedup_by(|a, b| (*a / *b - 1.0).abs() < 1e-9);
+    let _ = writeln!(
+        md,
+        "| Ma | {} |\n|---|{}",
+        methods.join(" | "),
+        "---|".repeat(methods.len())
+    );
+    let at = |mach: f64, method: &str| {
+        records.iter().find(|r| {
+            r.family == method
+                && pressure(&r.overrides)
+                    .is_some_and(|p| (1.0 / p.sqrt() / mach - 1.0).abs() < 1e-9)
+        })
+    };
+    let mut implicit_wins_below: Option<f64> = None;
+    for &mach in &machs {
+        let mut row = format!("| {mach:.3} |");
+        let (mut best_explicit, mut best_implicit) = (f64::INFINITY, f64::INFINITY);
+        for method in &methods {
+            match at(mach, method) {
+                Some(r) if r.error.is_none() => {
+                    let _ = write!(row, " {} / {:.3} / {} |", r.steps, r.wall_s, opt(r.l1, 2));
+                    let best = if IMPLICIT.contains(&method.as_str()) {
+                        &mut best_implicit
+                    } else {
+                        &mut best_explicit
+                    };
+                    *best = best.min(r.wall_s);
+                }
+                Some(r) => {
+                    let _ = write!(
+                        row,
+                        " failed: {} |",
+                        r.error.as_deref().unwrap_or("").replace('|', "/")
+                    );
+                }
+                None => row.push_str(" — |"),
+            }
+        }
+        let _ = writeln!(md, "{row}");
+        implicit_wins_below = if best_implicit < best_explicit {
+            implicit_wins_below.or(Some(mach))
+        } else {
+            None
+        };
+    }
+    let _ = match implicit_wins_below {
+        Some(mach) => writeln!(
+            md,
+            "\nThe fastest implicit method beats the fastest explicit one in wall time at every \
+             measured Ma ≤ {mach:.3} (this run's crossover; timings are single runs on a shared \
+             machine).\n"
+        ),
+        None => writeln!(
+            md,
+            "\nNo crossover in the measured range: at the smallest Mach number an explicit \
+             method was still as fast as every implicit one.\n"
+        ),
+    };
+    Ok(())
 }

@@ -124,6 +124,19 @@ pub fn density_errors(
                 format!("exact {name} solution (crate::exact), point samples at the row positions"),
             )
         }
+        "entropy_wave" => (
+            fields
+                .position
+                .chunks(fields.dimension.max(1))
+                .map(|x| {
+                    scene
+                        .initial
+                        .exact_entropy_wave_density(x[0], t)
+                        .unwrap_or(f64::NAN)
+                })
+                .collect(),
+            "exact entropy wave ρ(x − u t, 0), point samples at the row positions".to_string(),
+        ),
         _ => {
             if scene.dimension != 1 || scene.boundary[0] != AxisBoundary::Transmissive {
                 return Ok(None);

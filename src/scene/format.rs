@@ -51,6 +51,14 @@
 //! p0 = 100.0                       # p = p0 − ρU²/4 (cos4πx + cos4πy); with eos = "tait",
 //! gamma = 1.0                      # c0 = √(γ p0/ρ): Ma = U/c0 (optional γ ≥ 1, default 1)
 //!
+//! [initial.entropy_wave]           # ρ = rho (1 + amplitude sin 2πk(x − lo)/L) carried at u, with
+//! rho = 1.0                        # uniform u and p: an exact solution of Euler, ρ(x − u t, 0),
+//! amplitude = 0.1                  # on an axis 0 that must be periodic (L its length);
+//! u = 1.0                          # 0 ≤ amplitude < 1; u number or list, as above
+//! p = 100.0                        # (ρ = γ = 1.4: c = √p, so Ma = |u|/√p)
+//! gamma = 1.4
+//! wavenumber = 1                   # optional k ≥ 1 (default 1)
+//!
 //! [physics]                        # the effects; an absent one is not simulated at all
 //! eos = "ideal_gas"                # ideal_gas (energy equation) | isentropic | tait
 //! viscosity = { nu = 0.01 }        # optional: Navier–Stokes viscous term, kinematic ν ≥ 0
@@ -131,6 +139,24 @@ pub struct InitialSection {
     pub sedov: Option<SedovSection>,
     pub noh: Option<NohSection>,
     pub taylor_green: Option<TaylorGreenSection>,
+    pub entropy_wave: Option<EntropyWaveSection>,
+}
+
+/// `[initial.entropy_wave]`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EntropyWaveSection {
+    pub rho: f64,
+    pub amplitude: f64,
+    pub u: VelocitySpec,
+    pub p: f64,
+    pub gamma: f64,
+    #[serde(default = "default_wavenumber")]
+    pub wavenumber: u32,
+}
+
+fn default_wavenumber() -> u32 {
+    1
 }
 
 /// `[initial.taylor_green]`.

@@ -48,6 +48,20 @@ pub enum InitialCondition {
         u0: f64,
         p0: f64,
     },
+    /// An entropy (contact) wave: ρ = ρ0 (1 + A sin 2πk(x − lo)/L), uniform velocity u and
+    /// pressure p. Since p and u are constant the Euler equations reduce to ρ_t + u ρ_x = 0, so
+    /// ρ(x, t) = ρ(x − u t, 0) on the periodic axis of length L is exact, and with Ma = |u|/c
+    /// small the acoustic time step is far below the advection scale: the stiff low-Mach
+    /// limit of the seed (sec. 2) on the simplest flow that has it.
+    EntropyWave {
+        gamma: f64,
+        rho: f64,
+        amplitude: f64,
+        state: Primitive<3>,
+        wavenumber: u32,
+        lo: f64,
+        length: f64,
+    },
 }
 
 /// |x| over the first `D` coordinates.
@@ -84,6 +98,7 @@ impl InitialCondition {
             Self::Sedov { .. } => "sedov",
             Self::Noh { .. } => "noh",
             Self::TaylorGreen { .. } => "taylor_green",
+            Self::EntropyWave { .. } => "entropy_wave",
         }
     }
 
@@ -94,7 +109,8 @@ impl InitialCondition {
             | Self::Uniform { gamma, .. }
             | Self::Sedov { gamma, .. }
             | Self::Noh { gamma, .. }
-            | Self::TaylorGreen { gamma, .. } => *gamma,
+            | Self::TaylorGreen { gamma, .. }
+            | Self::EntropyWave { gamma, .. } => *gamma,
         }
     }
 
@@ -139,6 +155,12 @@ impl InitialCondition {
                     p: *p,
                 }
             }
+            Self::EntropyWave { state, .. } => Primitive {
+                rho: self
+                    .exact_entropy_wave_density(position[0], 0.0)
+                    .unwrap_or(state.rho),
+                ..truncate(state)
+            },
             Self::TaylorGreen { rho, .. } => {
                 let w = self
                     .taylor_green()
@@ -196,6 +218,27 @@ impl InitialCondition {
         }
     }
 
+    /// ρ(x − u t, 0) of an [`InitialCondition::EntropyWave`] (periodic along the first axis);
+    /// `None` for other initial conditions.
+    pub fn exact_entropy_wave_density(&self, x: f64, t: f64) -> Option<f64> {
+        match self {
+            Self::EntropyWave {
+                rho,
+                amplitude,
+                state,
+                wavenumber,
+                lo,
+                length,
+                ..
+            } => {
+                let phase = (x - state.velocity[0] * t - lo) / length;
+                let k = f64::from(*wavenumber);
+                Some(rho * (1.0 + amplitude * (2.0 * std::f64::consts::PI * k * phase).sin()))
+            }
+            _ => None,
+        }
+    }
+
     /// The exact solution of the 1D Riemann problem (Toro 2009, ch. 4), when the initial
     /// condition is one; `None` otherwise.
     pub fn exact_riemann(&self) -> Option<Result<RiemannSolution, RiemannError>> {
@@ -228,6 +271,28 @@ mod tests {
             rho,
             velocity: [u, 0.5, -0.5],
             p,
+        }
+    }
+
+    #[test]
+    fn entropy_wave_is_carried_at_the_flow_speed_and_wraps_around() {
+        let ic = InitialCondition::EntropyWave {
+            gamma: 1.4,
+            rho: 1.0,
+            amplitude: 0.1,
+            state: state(1.0, 0.25, 2.0),
+            wavenumber: 2,
+            lo: -1.0,
+            length: 2.0,
+        };
+        // ρ = 1 + 0.1 sin(2π·2·(x + 1)/2): its maximum at (x + 1)/2 = 1/8, x = −0.75.
+        let w = ic.primitive(&[-0.75]);
+        assert!((w.rho - 1.1).abs() < 1e-15, "{}", w.rho);
+        assert_eq!((w.velocity, w.p), ([0.25], 2.0));
+        // After t = 3 the profile moved by 0.75, and again by a full period L = 2 at t = 11.
+        for t in [3.0, 11.0] {
+            let moved = ic.exact_entropy_wave_density(0.0, t).unwrap();
+            assert!((moved - 1.1).abs() < 1e-13, "t = {t}: {moved}");
         }
     }
 

@@ -210,7 +210,7 @@ impl Scene {
             }
         }
         let boundary = parse_boundary(path, &domain.boundary, d)?;
-        let initial = parse_initial(path, &file, d)?;
+        let initial = parse_initial(path, &file, d, &boundary)?;
         let physics = parse_physics(path, &file, d)?;
         let scheme = parse_scheme(path, &file)?;
         let (method, control) = parse_integrator(path, &file)?;
@@ -461,7 +461,12 @@ fn gamma(path: &Path, key: &str, gamma: f64) -> Result<f64, SceneError> {
     }
 }
 
-fn parse_initial(path: &Path, file: &SceneFile, d: usize) -> Result<InitialCondition, SceneError> {
+fn parse_initial(
+    path: &Path,
+    file: &SceneFile,
+    d: usize,
+    boundary: &[AxisBoundary],
+) -> Result<InitialCondition, SceneError> {
     let state = |key: &str, s: &StateSpec| {
         physical_state(path, key, s.rho, velocity(path, key, &s.u, d)?, s.p)
     };
@@ -472,11 +477,13 @@ fn parse_initial(path: &Path, file: &SceneFile, d: usize) -> Result<InitialCondi
         i.sedov.is_some(),
         i.noh.is_some(),
         i.taylor_green.is_some(),
+        i.entropy_wave.is_some(),
     ];
     if given.iter().filter(|&&g| g).count() != 1 {
         return Err(invalid(
             path,
-            "[initial] needs exactly one of: riemann, uniform, sedov, noh, taylor_green",
+            "[initial] needs exactly one of: riemann, uniform, sedov, noh, taylor_green, \
+             entropy_wave",
         ));
     }
     let positive = |key: &str, v: f64| {
@@ -523,6 +530,41 @@ fn parse_initial(path: &Path, file: &SceneFile, d: usize) -> Result<InitialCondi
             energy: positive("initial.sedov.energy", s.energy)?,
             radius: positive("initial.sedov.radius", s.radius)?,
             p_ambient: non_negative("initial.sedov.p_ambient", s.p_ambient)?,
+        });
+    }
+    if let Some(w) = &i.entropy_wave {
+        if !(w.amplitude.is_finite() && (0.0..1.0).contains(&w.amplitude)) {
+            return Err(invalid(
+                path,
+                format!(
+                    "initial.entropy_wave.amplitude = {} must be in [0, 1) (ρ > 0)",
+                    w.amplitude
+                ),
+            ));
+        }
+        if w.wavenumber == 0 {
+            return Err(invalid(path, "initial.entropy_wave.wavenumber must be ≥ 1"));
+        }
+        if boundary[0] != AxisBoundary::Periodic {
+            return Err(invalid(
+                path,
+                "initial.entropy_wave needs a periodic first axis (domain.boundary)",
+            ));
+        }
+        return Ok(InitialCondition::EntropyWave {
+            gamma: gamma(path, "initial.entropy_wave", w.gamma)?,
+            rho: positive("initial.entropy_wave.rho", w.rho)?,
+            amplitude: w.amplitude,
+            state: physical_state(
+                path,
+                "initial.entropy_wave",
+                w.rho,
+                velocity(path, "initial.entropy_wave", &w.u, d)?,
+                w.p,
+            )?,
+            wavenumber: w.wavenumber,
+            lo: file.domain.lo[0],
+            length: file.domain.hi[0] - file.domain.lo[0],
         });
     }
     if let Some(t) = &i.taylor_green {

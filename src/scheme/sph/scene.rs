@@ -193,11 +193,16 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             });
             (eos, set)
         }
-        // The radially symmetric problems on a lattice (equal spacing, masses from the
-        // density); ideal gas only. Not yet validated against their exact solutions.
-        InitialCondition::Sedov { .. } | InitialCondition::Noh { .. } => {
+        // The radially symmetric problems and the entropy wave on a lattice (equal spacing,
+        // masses from the density); ideal gas only. Not yet validated against their exact
+        // solutions.
+        InitialCondition::Sedov { .. }
+        | InitialCondition::Noh { .. }
+        | InitialCondition::EntropyWave { .. } => {
             if scene.physics.eos != "ideal_gas" {
-                return Err(error("Sedov and Noh problems need eos = \"ideal_gas\""));
+                return Err(error(
+                    "Sedov, Noh and entropy-wave problems need eos = \"ideal_gas\"",
+                ));
             }
             let spacing = 1.0 / per_unit_length as f64;
             let width = frozen_supports * kernel.support() * h_estimate(spacing);

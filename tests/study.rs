@@ -124,3 +124,24 @@ predict = true
         "rk4 {rk4} vs predicted {rk4_predicted}"
     );
 }
+
+/// Every shipped study loads, and every one of its setups gives a valid scene (the runs
+/// themselves are the studies' job; `pmol paper --tiny` runs some of them).
+#[test]
+fn every_shipped_study_expands_to_valid_scenes() {
+    let mut count = 0;
+    for entry in std::fs::read_dir("scenes/studies").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let study = pmol::study::Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        for setup in &study.setups {
+            pmol::scene::Scene::load(&study.scene_path, &setup.arguments()).unwrap_or_else(|e| {
+                panic!("{}: setup {:?}: {e}", path.display(), setup.arguments())
+            });
+        }
+        count += 1;
+    }
+    assert!(count >= 8, "only {count} studies found");
+}

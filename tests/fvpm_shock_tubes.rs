@@ -22,6 +22,11 @@ fn solve(tube: &Tube, n: usize, flux: Flux, motion: Motion) -> Result<f64, Strin
     config.flux = flux;
     config.motion = motion;
     config.shape = TestFunction::Kernel(KernelKind::CubicSpline);
+    solve_with(tube, config)
+}
+
+/// L1(ρ) at t_end of the run with `config`, or the run's error.
+fn solve_with(tube: &Tube, config: FvpmConfig) -> Result<f64, String> {
     let mut scheme = FvpmScheme::new(config).map_err(|e| e.to_string())?;
     let (left, right, x0) = (tube.left, tube.right, tube.x0);
     let mut x = scheme
@@ -112,4 +117,61 @@ fn toro_tests_are_stable_with_fixed_particles() {
             );
         }
     }
+}
+
+/// Lagrangian particles (h = 0.75 Δx, 100 particles) on Toro's test `k`, HLLC and van Leer.
+/// The transmissive ends move with the end particles (`boundary.rs`), so particles may leave
+/// [0, 1] without uncovering the domain; every accepted step has ρ > 0, p ≥ 0, V > 0.
+fn lagrangian_toro(k: usize) -> Vec<Result<f64, String>> {
+    let tube = toro_tests()[k - 1];
+    [Flux::Hllc, Flux::VanLeer]
+        .into_iter()
+        .map(|flux| {
+            let mut config =
+                FvpmConfig::new(100, 0.0, 1.0, Boundary::Transmissive, GAMMA).unwrap();
+            config.flux = flux;
+            config.motion = Motion::Lagrangian;
+            config.smoothing_factor = 0.75;
+            solve_with(&tube, config)
+        })
+        .collect()
+}
+
+fn assert_lagrangian_toro_stable(k: usize) {
+    for (result, flux) in lagrangian_toro(k).into_iter().zip(["HLLC", "van Leer"]) {
+        let l1 = result.unwrap_or_else(|e| panic!("Toro test {k} with {flux}: {e}"));
+        assert!(l1.is_finite() && l1 < 1.0, "Toro test {k} {flux}: L1 = {l1}");
+    }
+}
+
+#[test]
+fn toro_test1_is_stable_with_lagrangian_particles() {
+    assert_lagrangian_toro_stable(1);
+}
+
+/// Known limitation: the 123 problem's two rarefactions pull the particles at the centre apart
+/// at a relative speed ≈ 4, and with a smoothing length fixed in time their supports stop
+/// overlapping within a few steps; `after_step` refuses the uncovered domain (no NaN is ever
+/// produced). Lagrangian particles here need a smoothing length that follows the spacing.
+#[test]
+fn toro_test2_uncovers_the_domain_with_lagrangian_particles() {
+    for result in lagrangian_toro(2) {
+        let error = result.unwrap_err();
+        assert!(error.contains("uncovered"), "{error}");
+    }
+}
+
+#[test]
+fn toro_test3_is_stable_with_lagrangian_particles() {
+    assert_lagrangian_toro_stable(3);
+}
+
+#[test]
+fn toro_test4_is_stable_with_lagrangian_particles() {
+    assert_lagrangian_toro_stable(4);
+}
+
+#[test]
+fn toro_test5_is_stable_with_lagrangian_particles() {
+    assert_lagrangian_toro_stable(5);
 }

@@ -40,6 +40,7 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "kernel",
             "motion",
             "quadrature",
+            "smoothing_length",
         ],
         "kpm" => &[
             "kernel",

@@ -6,6 +6,7 @@ use super::motion::{Motion, MovingTerm};
 use super::test_functions::TestFunction;
 use crate::flux::Flux;
 use crate::kernel::KernelKind;
+use crate::reconstruction::Reconstruction;
 use std::fmt;
 
 /// Default clamp of ρ and p inside the right-hand side (as `fv::DEFAULT_POSITIVITY_FLOOR`).
@@ -38,6 +39,9 @@ pub struct FvpmConfig {
     pub motion: Motion,
     /// The states of the particle-motion term of eq. 3.5 (irrelevant for fixed particles).
     pub moving_term: MovingTerm,
+    /// Face states of the fluxes: the particle states (first order) or MUSCL on particles
+    /// (`reconstruction.rs`).
+    pub reconstruction: Reconstruction,
     /// Gauss–Legendre points per piece of the geometry quadrature (1 ≤ n ≤ 8).
     pub gauss_points: usize,
     /// Verlet skin of the neighbour list in units of h (≥ 0).
@@ -149,6 +153,7 @@ impl FvpmConfig {
             smoothing_factor: DEFAULT_SMOOTHING_FACTOR,
             motion: Motion::Fixed,
             moving_term: MovingTerm::RelativeFlux,
+            reconstruction: Reconstruction::FirstOrder,
             gauss_points: DEFAULT_GAUSS_POINTS,
             skin_factor: DEFAULT_SKIN_FACTOR,
             positivity_floor: DEFAULT_POSITIVITY_FLOOR,

@@ -62,6 +62,7 @@ mod boundary;
 mod config;
 mod geometry;
 mod motion;
+mod reconstruction;
 mod rhs;
 pub mod scene;
 mod test_functions;
@@ -94,6 +95,9 @@ pub struct FvpmScheme {
     workspace: Workspace,
     /// The neighbour list was rebuilt since the last `after_step` (the Jacobian pattern changed).
     pattern_changed: bool,
+    /// With moving particles and transmissive ends: the particles (lowest, highest initial
+    /// position) that the ends of Ω follow (`boundary.rs`).
+    moving_ends: Option<(usize, usize)>,
 }
 
 impl FvpmScheme {
@@ -127,9 +131,17 @@ impl FvpmScheme {
             )));
         }
         let h = config.smoothing_length();
+        // Moving transmissive ends (`boundary.rs`) may carry the particles out of [lo, hi]; the
+        // search box is wider so that they stay in distinct cells (beyond it the cell list
+        // clamps, which stays correct but slows the search down).
+        let margin = if config.motion.moves() && config.boundary == Boundary::Transmissive {
+            config.hi - config.lo
+        } else {
+            0.0
+        };
         let domain = Domain::new(
-            [config.lo],
-            [config.hi],
+            [config.lo - margin],
+            [config.hi + margin],
             [config.boundary == Boundary::Periodic],
         )
         .map_err(|e| FvpmError::Neighbors(e.to_string()))?;
@@ -146,8 +158,17 @@ impl FvpmScheme {
             neighbors,
             workspace: Workspace::default(),
             pattern_changed: false,
+            moving_ends: None,
         };
         let positions = scheme.positions.clone();
+        let config = scheme.config;
+        scheme.moving_ends = (config.motion.moves() && config.boundary == Boundary::Transmissive)
+            .then(|| {
+                let by_position = |a: &(usize, &f64), b: &(usize, &f64)| a.1.total_cmp(b.1);
+                let first = positions.iter().enumerate().min_by(by_position);
+                let last = positions.iter().enumerate().max_by(by_position);
+                (first.map_or(0, |p| p.0), last.map_or(0, |p| p.0))
+            });
         scheme.compute_geometry(&positions)?;
         let uncovered = scheme.geometry.uncovered_length();
         if uncovered > 0.0 {
@@ -178,12 +199,29 @@ impl FvpmScheme {
         &self.positions
     }
 
-    fn window(&self) -> Window {
+    /// Ω at `positions`: [lo, hi], or with moving transmissive ends [lo, hi] shifted at each end
+    /// by the displacement of the end particle since construction.
+    fn window(&self, positions: &[f64]) -> Window {
+        let (lo, hi) = match self.moving_ends {
+            Some((first, last)) => (
+                self.config.lo + (positions[first] - self.positions[first]),
+                self.config.hi + (positions[last] - self.positions[last]),
+            ),
+            None => (self.config.lo, self.config.hi),
+        };
         Window {
-            lo: self.config.lo,
-            hi: self.config.hi,
+            lo,
+            hi,
             periodic: self.config.boundary == Boundary::Periodic,
         }
+    }
+
+    /// The ends of Ω at state `x` (they move only with moving particles and transmissive ends).
+    pub fn domain_ends(&self, x: &[f64]) -> (f64, f64) {
+        self.check_length(x);
+        let positions: Vec<f64> = x.chunks_exact(STRIDE).map(|v| v[0]).collect();
+        let window = self.window(&positions);
+        (window.lo, window.hi)
     }
 
     fn discretisation(&self) -> Discretisation {
@@ -196,13 +234,15 @@ impl FvpmScheme {
             lo: self.config.lo,
             hi: self.config.hi,
             positivity_floor: self.config.positivity_floor,
+            reconstruction: self.config.reconstruction,
+            moving_ends: self.moving_ends,
         }
     }
 
     /// The neighbour list (if the particles moved beyond the skin) and the geometry at
     /// `positions` (wrapped into [lo, hi) on a periodic domain).
     fn compute_geometry(&mut self, positions: &[f64]) -> Result<(), FvpmError> {
-        let window = self.window();
+        let window = self.window(positions);
         self.workspace.positions_nd.clear();
         self.workspace
             .positions_nd

@@ -26,9 +26,11 @@
 use super::boundary::Boundary;
 use super::geometry::Geometry;
 use super::motion::{Motion, MovingTerm};
+use super::reconstruction::particle_face_states;
 use crate::euler::{Conserved, IdealGas, Primitive};
 use crate::flux::{Flux, NumericalFlux};
 use crate::neighbors::NeighborList;
+use crate::reconstruction::Reconstruction;
 
 /// Unknowns per particle: x_i, V_i, V_iρ_i, V_iρ_iu_i, V_iE_i.
 pub const STRIDE: usize = 5;
@@ -43,6 +45,12 @@ pub(crate) struct Workspace {
     pub conserved: Vec<Conserved<1>>,
     pub primitives: Vec<Primitive<1>>,
     pub velocities: Vec<f64>,
+    /// Face states towards the lower / upper neighbour (`reconstruction.rs`; the particle
+    /// state itself at first order).
+    pub lower: Vec<Primitive<1>>,
+    pub upper: Vec<Primitive<1>>,
+    /// Scratch of the reconstruction: the particles sorted by position.
+    pub order: Vec<u32>,
 }
 
 /// Everything the evaluation reads besides the state.
@@ -55,6 +63,36 @@ pub(crate) struct Discretisation {
     pub lo: f64,
     pub hi: f64,
     pub positivity_floor: f64,
+    pub reconstruction: Reconstruction,
+    /// The particles (lowest, highest initial position) whose motion the ends of a bounded
+    /// transmissive domain follow (`boundary.rs`); `None`: the ends are fixed.
+    pub moving_ends: Option<(usize, usize)>,
+}
+
+/// H evaluated in the frame of a face moving with velocity `face_velocity` (the states with
+/// u − s) and transformed back by Galilean invariance: mass f′_ρ, momentum f′_m + s f′_ρ,
+/// energy f′_E + s f′_m + ½ s² f′_ρ. For a constant state this is F·n − s n Φ exactly.
+#[inline]
+fn flux_in_moving_frame(
+    disc: &Discretisation,
+    left: &Primitive<1>,
+    right: &Primitive<1>,
+    normal: f64,
+    face_velocity: f64,
+) -> Conserved<1> {
+    let shift = |w: &Primitive<1>| Primitive {
+        velocity: [w.velocity[0] - face_velocity],
+        ..*w
+    };
+    let f = disc
+        .flux
+        .flux(&disc.gas, &shift(left), &shift(right), &[normal]);
+    let s = face_velocity;
+    Conserved {
+        rho: f.rho,
+        momentum: [f.momentum[0] + s * f.rho],
+        energy: f.energy + s * f.momentum[0] + 0.5 * s * s * f.rho,
+    }
 }
 
 /// The flux through the face of the pair moving with normal speed a_ij / |β_ij|, computed in the
@@ -77,19 +115,13 @@ fn face_frame_flux(
     if face_velocity.is_nan() || face_velocity.abs() > bound {
         return None;
     }
-    let shift = |w: &Primitive<1>| Primitive {
-        velocity: [w.velocity[0] - face_velocity],
-        ..*w
-    };
-    let f = disc
-        .flux
-        .flux(&disc.gas, &shift(left), &shift(right), &[normal]);
-    let s = face_velocity;
-    Some(Conserved {
-        rho: f.rho,
-        momentum: [f.momentum[0] + s * f.rho],
-        energy: f.energy + s * f.momentum[0] + 0.5 * s * s * f.rho,
-    })
+    Some(flux_in_moving_frame(
+        disc,
+        left,
+        right,
+        normal,
+        face_velocity,
+    ))
 }
 
 impl Workspace {
@@ -135,6 +167,26 @@ impl Workspace {
             self.velocities
                 .push(disc.motion.particle_velocity(w.velocity[0]));
         }
+        let period = (disc.boundary == Boundary::Periodic).then_some(length);
+        particle_face_states(
+            disc.reconstruction,
+            &self.positions,
+            &self.primitives,
+            period,
+            &mut self.order,
+            &mut self.lower,
+            &mut self.upper,
+        );
+    }
+
+    /// The states of the pair (i, j) at their common face, oriented along `normal` = sign β_ij.
+    #[inline]
+    fn pair_states(&self, i: usize, j: usize, normal: f64) -> (&Primitive<1>, &Primitive<1>) {
+        if normal > 0.0 {
+            (&self.upper[i], &self.lower[j])
+        } else {
+            (&self.lower[i], &self.upper[j])
+        }
     }
 
     /// Step (3): dxdt from the loaded state and the geometry.
@@ -149,7 +201,7 @@ impl Workspace {
         let offsets = list.offsets();
         let neighbors = list.neighbors();
         for (i, rate) in dxdt.chunks_exact_mut(STRIDE).enumerate() {
-            let (w_i, q_i, xdot_i) = (&self.primitives[i], self.conserved[i], self.velocities[i]);
+            let (q_i, xdot_i) = (self.conserved[i], self.velocities[i]);
             let mut total = Conserved::<1>::ZERO;
             let mut volume_rate = 0.0;
             for s in offsets[i]..offsets[i + 1] {
@@ -159,17 +211,16 @@ impl Workspace {
                 let g_ji = gamma[transpose[s]];
                 let (into, out_of) = (g_ij * self.velocities[j], g_ji * xdot_i);
                 let swept = into - out_of;
+                let (left, right) = self.pair_states(i, j, b.signum());
                 if disc.moving_term == MovingTerm::RelativeFlux && b != 0.0 && swept != 0.0 {
-                    if let Some(h) = face_frame_flux(disc, w_i, &self.primitives[j], b, swept) {
+                    if let Some(h) = face_frame_flux(disc, left, right, b, swept) {
                         total += h * (-b.abs());
                         volume_rate += swept;
                         continue;
                     }
                 }
                 if b != 0.0 {
-                    let h = disc
-                        .flux
-                        .flux(&disc.gas, w_i, &self.primitives[j], &[b.signum()]);
+                    let h = disc.flux.flux(&disc.gas, left, right, &[b.signum()]);
                     total += h * (-b.abs());
                 }
                 if into != 0.0 || out_of != 0.0 {
@@ -185,13 +236,23 @@ impl Workspace {
                 }
             }
             if disc.boundary != Boundary::Periodic {
-                for (weight, normal) in [
-                    (geometry.boundary_lo()[i], -1.0),
-                    (geometry.boundary_hi()[i], 1.0),
+                let (speed_lo, speed_hi) = match disc.moving_ends {
+                    Some((first, last)) => (self.velocities[first], self.velocities[last]),
+                    None => (0.0, 0.0),
+                };
+                for (weight, normal, inside, speed) in [
+                    (geometry.boundary_lo()[i], -1.0, &self.lower[i], speed_lo),
+                    (geometry.boundary_hi()[i], 1.0, &self.upper[i], speed_hi),
                 ] {
                     if weight != 0.0 {
-                        let ghost = disc.boundary.ghost(w_i);
-                        total += disc.flux.flux(&disc.gas, w_i, &ghost, &[normal]) * (-weight);
+                        let ghost = disc.boundary.ghost(inside);
+                        let h = if speed == 0.0 {
+                            disc.flux.flux(&disc.gas, inside, &ghost, &[normal])
+                        } else {
+                            flux_in_moving_frame(disc, inside, &ghost, normal, speed)
+                        };
+                        total += h * (-weight);
+                        volume_rate += weight * normal * speed;
                     }
                 }
             }

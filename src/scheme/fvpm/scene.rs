@@ -5,11 +5,13 @@
 //! kernel or `top_hat`; default `cubic_spline`), `motion` (`fixed` | `lagrangian` | `ale`, the
 //! latter with θ = [`DEFAULT_ALE_BLEND`](super::DEFAULT_ALE_BLEND); default `fixed`),
 //! `quadrature = { rule = "gauss", order = n }` (n Gauss–Legendre points per piece, 1…8;
-//! default 4) and `reconstruction` (only `first_order` is implemented). h = Δx.
+//! default 4) and `reconstruction` (`first_order`, or `muscl` with `limiter`, default minmod:
+//! MUSCL on particles, `reconstruction.rs`) and `smoothing_length = { factor = η }` (h = η Δx
+//! with Δx the initial spacing; default η = [`DEFAULT_SMOOTHING_FACTOR`](super::DEFAULT_SMOOTHING_FACTOR))
+//! or `{ fixed = h }`.
 
 use super::{Boundary, FvpmConfig, FvpmScheme, Motion, TestFunction};
 use crate::flux::Flux;
-use crate::reconstruction::Reconstruction;
 use crate::scene::{AxisBoundary, Scene, SceneError};
 use crate::scheme::Scheme;
 
@@ -26,11 +28,6 @@ pub fn config_from_scene(scene: &Scene) -> Result<FvpmConfig, SceneError> {
         )));
     }
     let options = &scene.scheme_options;
-    if scene.scheme.reconstruction != Reconstruction::FirstOrder {
-        return Err(error(
-            "reconstruction: only first_order is implemented for the particle method",
-        ));
-    }
     let boundary = match scene.boundary[0] {
         AxisBoundary::Transmissive => Boundary::Transmissive,
         AxisBoundary::Wall => Boundary::Wall,
@@ -44,6 +41,7 @@ pub fn config_from_scene(scene: &Scene) -> Result<FvpmConfig, SceneError> {
         scene.initial.gamma(),
     )
     .map_err(error)?;
+    config.reconstruction = scene.scheme.reconstruction;
     config.flux = match &options.flux {
         None => Flux::VanLeer,
         Some(_) => scene.scheme.flux,
@@ -62,6 +60,17 @@ pub fn config_from_scene(scene: &Scene) -> Result<FvpmConfig, SceneError> {
             )));
         }
         config.gauss_points = quadrature.order;
+    }
+    if let Some(length) = &options.smoothing_length {
+        config.smoothing_factor = match (length.factor, length.fixed) {
+            (Some(factor), None) => factor,
+            (None, Some(h)) => h / config.spacing(),
+            _ => {
+                return Err(error(
+                    "smoothing_length: give exactly one of `factor` (h/Δx) or `fixed` (h)",
+                ))
+            }
+        };
     }
     config.validate().map_err(error)?;
     Ok(config)

@@ -142,8 +142,9 @@ fn muscl_conserves_and_keeps_uniform_flow_uniform() {
 
 /// Every explicit integrator and diffsol's implicit ones (with the sparsity of the particle
 /// overlap graph) run the method with moving particles, conserve to round-off on a periodic
-/// line and agree with RK4: at a fixed dt = 2·10⁻⁴ the time errors of the second-order methods
-/// are O(dt²) ≈ 10⁻⁷ of O(1) data; the adaptive ones run at rtol = 10⁻⁸. Leapfrog needs a
+/// line and agree with RK4 to 10⁻⁶ in ρ: at a fixed dt = 2·10⁻⁴ the time errors of the
+/// second-order methods are O(dt²) ≈ 10⁻⁷ of O(1) data, the adaptive ones run at rtol = 10⁻⁸
+/// (measured: 4.7e-8 … 2.2e-7, the largest TR-BDF2's). Leapfrog needs a
 /// position/velocity partition, which a state of conserved products V_iΦ_i does not have: it is
 /// refused with a configuration error, as for the grid scheme.
 #[test]
@@ -193,7 +194,7 @@ fn every_integrator_runs_the_particle_method() {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         println!("{method}: max |ρ − ρ_RK4| = {gap:.3e}");
-        assert!(gap < 1e-5, "{method}: max |ρ − ρ_RK4| = {gap:e}");
+        assert!(gap < 1e-6, "{method}: max |ρ − ρ_RK4| = {gap:e}");
     }
     assert!(matches!(solve(Method::Leapfrog), Err(RunError::Config(_))));
 }

@@ -235,14 +235,11 @@ fn uniform_flow_stays_uniform_with_fixed_and_moving_particles() {
                 let mut scheme =
                     FvpmScheme::with_positions(cfg, perturbed_lattice(60, 0.3)).unwrap();
                 let mut x = scheme.initial_state(|_| w).unwrap();
-                // On a bounded domain moving particles leave uncovered inflow within ~Δx/u.
-                let t_end = if boundary == Boundary::Periodic {
-                    0.1
-                } else {
-                    0.01
-                };
+                // With moving particles the transmissive ends follow the end particles
+                // (`boundary.rs`), 0.07 (7 Δx) in this run: their fluxes and the volume
+                // equation's end terms keep the state uniform as well.
                 let run_cfg =
-                    RunConfig::new(Method::Rk4, StepControl::Cfl { courant: 0.8 }, 0.0, t_end);
+                    RunConfig::new(Method::Rk4, StepControl::Cfl { courant: 0.8 }, 0.0, 0.1);
                 run(&mut scheme, &mut x, &run_cfg, &mut ()).unwrap();
                 let deviation = max_deviation(&scheme, &x, w);
                 assert!(

@@ -27,11 +27,30 @@ fn solve(tube: &Tube, n: usize, flux: Flux, motion: Motion) -> Result<f64, Strin
 
 /// L1(ρ) at t_end of the run with `config`, or the run's error.
 fn solve_with(tube: &Tube, config: FvpmConfig) -> Result<f64, String> {
+    solve_against_initial(tube, config).map(|(l1, _)| l1)
+}
+
+/// L1(ρ) at t_end of the run with `config` and, for scale, the L1 of the initial data against
+/// the exact solution at t_end (the error of a scheme that does nothing); or the run's error.
+fn solve_against_initial(tube: &Tube, config: FvpmConfig) -> Result<(f64, f64), String> {
     let mut scheme = FvpmScheme::new(config).map_err(|e| e.to_string())?;
     let (left, right, x0) = (tube.left, tube.right, tube.x0);
     let mut x = scheme
         .initial_state(|x| if x < x0 { left } else { right })
         .unwrap();
+    let solution = RiemannProblem::new(left, right, IdealGas::new(GAMMA))
+        .solve()
+        .unwrap();
+    let l1 = |scheme: &FvpmScheme, x: &[f64]| {
+        let fields = scheme.fields(x);
+        let exact: Vec<f64> = fields
+            .position
+            .iter()
+            .map(|&x| solution.sample((x - x0) / tube.t_end).rho)
+            .collect();
+        error_norms(&fields.volume, &fields.rho, &exact).unwrap().l1
+    };
+    let initial = l1(&scheme, &x);
     let cfg = RunConfig::new(
         Method::Rk4,
         StepControl::Cfl { courant: 0.5 },
@@ -39,16 +58,7 @@ fn solve_with(tube: &Tube, config: FvpmConfig) -> Result<f64, String> {
         tube.t_end,
     );
     run(&mut scheme, &mut x, &cfg, &mut ()).map_err(|e| e.to_string())?;
-    let solution = RiemannProblem::new(left, right, IdealGas::new(GAMMA))
-        .solve()
-        .unwrap();
-    let fields = scheme.fields(&x);
-    let exact: Vec<f64> = fields
-        .position
-        .iter()
-        .map(|&x| solution.sample((x - x0) / tube.t_end).rho)
-        .collect();
-    Ok(error_norms(&fields.volume, &fields.rho, &exact).unwrap().l1)
+    Ok((l1(&scheme, &x), initial))
 }
 
 const SOD: Tube = Tube {
@@ -119,28 +129,36 @@ fn toro_tests_are_stable_with_fixed_particles() {
     }
 }
 
-/// Lagrangian particles (h = 0.75 Δx, 100 particles) on Toro's test `k`, HLLC and van Leer.
-/// The transmissive ends move with the end particles (`boundary.rs`), so particles may leave
-/// [0, 1] without uncovering the domain; every accepted step has ρ > 0, p ≥ 0, V > 0.
-fn lagrangian_toro(k: usize) -> Vec<Result<f64, String>> {
+/// Lagrangian particles (h = 0.75 Δx, 80 particles, a reduced size: compressed particles
+/// overlap many neighbours, and the geometry's cost grows with the square of that number) on
+/// Toro's test `k`, HLLC and van Leer, as (L1, L1 of the initial data). The transmissive ends
+/// move with the end particles (`boundary.rs`), so particles may leave [0, 1] without
+/// uncovering the domain (the L1 is over the material interval); every accepted step has
+/// ρ > 0, p ≥ 0, V > 0.
+fn lagrangian_toro(k: usize) -> Vec<Result<(f64, f64), String>> {
     let tube = toro_tests()[k - 1];
     [Flux::Hllc, Flux::VanLeer]
         .into_iter()
         .map(|flux| {
             let mut config =
-                FvpmConfig::new(100, 0.0, 1.0, Boundary::Transmissive, GAMMA).unwrap();
+                FvpmConfig::new(80, 0.0, 1.0, Boundary::Transmissive, GAMMA).unwrap();
             config.flux = flux;
             config.motion = Motion::Lagrangian;
             config.smoothing_factor = 0.75;
-            solve_with(&tube, config)
+            solve_against_initial(&tube, config)
         })
         .collect()
 }
 
+/// Stable, and closer to the exact solution than the initial data is.
 fn assert_lagrangian_toro_stable(k: usize) {
     for (result, flux) in lagrangian_toro(k).into_iter().zip(["HLLC", "van Leer"]) {
-        let l1 = result.unwrap_or_else(|e| panic!("Toro test {k} with {flux}: {e}"));
-        assert!(l1.is_finite() && l1 < 1.0, "Toro test {k} {flux}: L1 = {l1}");
+        let (l1, initial) = result.unwrap_or_else(|e| panic!("Toro test {k} with {flux}: {e}"));
+        println!("Toro test {k}, Lagrangian, {flux}: L1 = {l1:.3e} (initial data: {initial:.3e})");
+        assert!(
+            l1.is_finite() && l1 < initial,
+            "Toro test {k} {flux}: L1 = {l1} (initial data {initial})"
+        );
     }
 }
 

@@ -70,6 +70,7 @@
 //! # density = "summation"          # sph: summation | continuity
 //! # artificial_viscosity = { alpha = 1.0, beta = 2.0, epsilon = 0.01 }   # sph; absent = off
 //! # smoothing_length = { factor = 1.3 }   # sph: h = η (m/ρ)^{1/d}, or { fixed = 0.01 }
+//! #                                # fvpm: h = η Δx (initial spacing; default η = 1), or { fixed = h }
 //! # motion = "lagrangian"          # fvpm: fixed | lagrangian | ale
 //! # quadrature = { rule = "gauss", order = 4 }   # fvpm: geometry-coefficient quadrature
 //! # particles = 100000             # kpm: total number of particles
@@ -262,7 +263,8 @@ pub struct SchemeSection {
     pub density: Option<String>,
     /// sph: Monaghan's artificial viscosity (seed eq. 2.12); absent = off.
     pub artificial_viscosity: Option<ArtificialViscositySection>,
-    /// sph: smoothing length, `{ factor = η }` (h = η (m/ρ)^{1/d}) or `{ fixed = h }`.
+    /// sph: smoothing length, `{ factor = η }` (h = η (m/ρ)^{1/d}) or `{ fixed = h }`;
+    /// fvpm: `{ factor = η }` (h = η Δx) or `{ fixed = h }`.
     pub smoothing_length: Option<SmoothingLengthSection>,
     /// fvpm: fixed | lagrangian | ale.
     pub motion: Option<String>,

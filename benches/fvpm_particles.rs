@@ -1,0 +1,77 @@
+//! Particle updates per second of the finite-volume particle method (seed sec. 3) and the share
+//! of the time spent in the geometry coefficients γ_ij, β_ij, V_i (`geometry.rs`).
+//!
+//! 1D Sod, 2000 particles, cubic spline, h = Δx, van Leer, 4 Gauss points per piece. Measured:
+//! one right-hand side with fixed particles (the geometry is computed once, at construction),
+//! one with Lagrangian particles (the geometry is recomputed in every evaluation), and the
+//! geometry alone at the same state (`FvpmScheme::geometry_at`: the state's positions, the
+//! neighbour list within its skin, the quadrature). Particle updates/s = 2000 / time per
+//! evaluation; the geometry's share = geometry time / Lagrangian right-hand-side time.
+//!
+//! `cargo bench --bench fvpm_particles`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use pmol::euler::Primitive;
+use pmol::reconstruction::{Limiter, Reconstruction};
+use pmol::scheme::fvpm::{Boundary, FvpmConfig, FvpmScheme, Motion};
+use pmol_integrators::SemiDiscreteSystem;
+
+const PARTICLES: usize = 2000;
+
+fn sod(x: f64) -> Primitive<1> {
+    if x < 0.5 {
+        Primitive {
+            rho: 1.0,
+            velocity: [0.0],
+            p: 1.0,
+        }
+    } else {
+        Primitive {
+            rho: 0.125,
+            velocity: [0.0],
+            p: 0.1,
+        }
+    }
+}
+
+fn scheme(motion: Motion, reconstruction: Reconstruction) -> (FvpmScheme, Vec<f64>) {
+    let mut config =
+        FvpmConfig::new(PARTICLES, 0.0, 1.0, Boundary::Transmissive, 1.4).expect("config");
+    config.motion = motion;
+    config.reconstruction = reconstruction;
+    let scheme = FvpmScheme::new(config).expect("scheme");
+    let x = scheme.initial_state(sod).expect("initial state");
+    (scheme, x)
+}
+
+fn right_hand_side(c: &mut Criterion) {
+    let mut group = c.benchmark_group("fvpm_1d_rhs_2000_particles");
+    group.throughput(Throughput::Elements(PARTICLES as u64));
+    for (label, motion, reconstruction) in [
+        ("fixed_first_order", Motion::Fixed, Reconstruction::FirstOrder),
+        (
+            "fixed_muscl",
+            Motion::Fixed,
+            Reconstruction::Muscl(Limiter::VanLeer),
+        ),
+        (
+            "lagrangian_first_order",
+            Motion::Lagrangian,
+            Reconstruction::FirstOrder,
+        ),
+    ] {
+        let (mut scheme, x) = scheme(motion, reconstruction);
+        let mut dxdt = vec![0.0; x.len()];
+        group.bench_function(BenchmarkId::new("rhs", label), |b| {
+            b.iter(|| scheme.rhs(0.0, &x, &mut dxdt))
+        });
+    }
+    let (mut scheme, x) = scheme(Motion::Lagrangian, Reconstruction::FirstOrder);
+    group.bench_function(BenchmarkId::new("geometry", "lagrangian"), |b| {
+        b.iter(|| scheme.geometry_at(&x).volume()[0])
+    });
+    group.finish();
+}
+
+criterion_group!(benches, right_hand_side);
+criterion_main!(benches);

@@ -8,7 +8,12 @@
 //! neighbour list within its skin, the quadrature). Particle updates/s = 2000 / time per
 //! evaluation; the geometry's share = geometry time / Lagrangian right-hand-side time.
 //!
-//! `cargo bench --bench fvpm_particles`
+//! `cargo bench --bench fvpm_particles -- --warm-up-time 1 --measurement-time 3`, measured once
+//! on 2026-12-13 on a shared 2-core machine under load (≈ 12): per evaluation, fixed first
+//! order 1.30 ms (1.54·10⁶ particle updates/s), fixed MUSCL 1.37 ms (1.46·10⁶/s), Lagrangian
+//! 6.44 ms (3.1·10⁵/s), of which the geometry 4.51 ms (70 %). The geometry's cost grows with
+//! the square of the number of overlapping particles (`geometry.rs`), so compressed Lagrangian
+//! particles (behind a shock) cost more than this uniform lattice.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use pmol::euler::Primitive;
@@ -48,7 +53,11 @@ fn right_hand_side(c: &mut Criterion) {
     let mut group = c.benchmark_group("fvpm_1d_rhs_2000_particles");
     group.throughput(Throughput::Elements(PARTICLES as u64));
     for (label, motion, reconstruction) in [
-        ("fixed_first_order", Motion::Fixed, Reconstruction::FirstOrder),
+        (
+            "fixed_first_order",
+            Motion::Fixed,
+            Reconstruction::FirstOrder,
+        ),
         (
             "fixed_muscl",
             Motion::Fixed,

@@ -41,7 +41,12 @@ fn sod_l1(config: FvpmConfig) -> f64 {
     let mut x = scheme
         .initial_state(|x| if x < SOD.x0 { left } else { right })
         .unwrap();
-    let cfg = RunConfig::new(Method::Rk4, StepControl::Cfl { courant: 0.5 }, 0.0, SOD.t_end);
+    let cfg = RunConfig::new(
+        Method::Rk4,
+        StepControl::Cfl { courant: 0.5 },
+        0.0,
+        SOD.t_end,
+    );
     run(&mut scheme, &mut x, &cfg, &mut ()).unwrap();
     let solution = RiemannProblem::new(left, right, IdealGas::new(GAMMA))
         .solve()

@@ -1,5 +1,6 @@
 //! The finite-volume particle right-hand side allocates nothing after warm-up: with fixed
-//! particles, and with moving particles, where the geometry is recomputed in every evaluation.
+//! particles, and with moving particles, where the geometry is recomputed in every evaluation
+//! (first order and MUSCL on particles, whose sort by position is in place).
 //!
 //! Not covered: a rebuild of the shared neighbour list (`pmol::neighbors`, when a particle has
 //! moved beyond half the Verlet skin) runs on rayon's pool, whose job queues allocate now and
@@ -10,6 +11,7 @@ use std::cell::Cell;
 
 use pmol::euler::Primitive;
 use pmol::kernel::KernelKind;
+use pmol::reconstruction::{Limiter, Reconstruction};
 use pmol::scheme::fvpm::{Boundary, FvpmConfig, FvpmScheme, Motion, TestFunction, STRIDE};
 use pmol_integrators::SemiDiscreteSystem;
 
@@ -61,11 +63,16 @@ fn fvpm_rhs_does_not_allocate_after_warm_up() {
         TestFunction::Kernel(KernelKind::CubicSpline),
         TestFunction::Kernel(KernelKind::Gaussian),
     ] {
-        for motion in [Motion::Fixed, Motion::Lagrangian] {
+        for (motion, reconstruction) in [
+            (Motion::Fixed, Reconstruction::FirstOrder),
+            (Motion::Lagrangian, Reconstruction::FirstOrder),
+            (Motion::Lagrangian, Reconstruction::Muscl(Limiter::VanLeer)),
+        ] {
             for boundary in [Boundary::Transmissive, Boundary::Periodic] {
                 let mut config = FvpmConfig::new(400, 0.0, 1.0, boundary, 1.4).unwrap();
                 config.shape = shape;
                 config.motion = motion;
+                config.reconstruction = reconstruction;
                 let mut scheme = FvpmScheme::new(config).unwrap();
                 let x = scheme.initial_state(sod).unwrap();
                 // A second state with the particles moved by up to 0.3 h, within half the
@@ -86,7 +93,7 @@ fn fvpm_rhs_does_not_allocate_after_warm_up() {
                 assert_eq!(
                     allocations() - before,
                     0,
-                    "{shape:?} {motion:?} {boundary:?}"
+                    "{shape:?} {motion:?} {reconstruction:?} {boundary:?}"
                 );
             }
         }

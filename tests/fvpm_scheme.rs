@@ -304,9 +304,10 @@ fn fixed_top_hat_particles_reproduce_the_grid_scheme() {
     }
 }
 
-/// Sod, 400 particles, t = 0.2, van Leer, no artificial viscosity: regression pins of the
-/// measured L1(ρ) (tolerance 1 % relative) next to the targets (see the report; the
-/// targets 1.0e-2 fixed and 6.5e-3 Lagrangian are NOT met and not loosened here).
+/// Sod, 400 particles, t = 0.2, van Leer, no artificial viscosity, h = Δx (the default):
+/// regression pins of the measured L1(ρ) (tolerance 1 % relative). With h = Δx neither the
+/// fixed target 1.0e-2 nor the Lagrangian 6.5e-3 is met; h = 0.75 Δx meets the fixed one
+/// (`tests/fvpm_accuracy.rs`, the table in `pmol::scheme::fvpm`).
 #[test]
 fn sod_400_particles_error_pins() {
     let fixed = run_sod(CUBIC, Motion::Fixed, 400);

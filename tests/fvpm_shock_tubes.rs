@@ -140,8 +140,7 @@ fn lagrangian_toro(k: usize) -> Vec<Result<(f64, f64), String>> {
     [Flux::Hllc, Flux::VanLeer]
         .into_iter()
         .map(|flux| {
-            let mut config =
-                FvpmConfig::new(80, 0.0, 1.0, Boundary::Transmissive, GAMMA).unwrap();
+            let mut config = FvpmConfig::new(80, 0.0, 1.0, Boundary::Transmissive, GAMMA).unwrap();
             config.flux = flux;
             config.motion = Motion::Lagrangian;
             config.smoothing_factor = 0.75;

@@ -9,9 +9,24 @@
 //!     d(V_iΦ_i)/dt ∋ − Ψ_i(lo) H(Φ_i, Φ_ghost, −1) − Ψ_i(hi) H(Φ_i, Φ_ghost, +1).
 //! ```
 //!
-//! The ends of Ω do not move, so they add nothing to the volume equation. With a constant state
-//! the boundary terms cancel the row sums exactly, so uniform flow stays uniform. On a
-//! periodic domain every particle has images one period away and there are no boundary terms.
+//! With fixed particles, or at walls, the ends of Ω do not move and add nothing to the volume
+//! equation. With moving particles and transmissive ends, each end of Ω moves with the particle
+//! nearest to it initially (Ω(t) = [lo + x_first(t) − x_first(0), hi + x_last(t) − x_last(0)],
+//! the material interval for Lagrangian particles), so that particles leaving [lo, hi] never
+//! uncover the domain. The Reynolds transport theorem for ∫_{Ω(t)} Ψ_i Φ then gives the flux
+//! through the moving end in its own frame (speed s = ẋ of the end particle; H evaluated on the
+//! states with u − s and transformed back, as for the pairs, `rhs.rs`) and the end terms of the
+//! volume equation,
+//!
+//! ```text
+//!     dV_i/dt ∋ Ψ_i(hi) s_hi − Ψ_i(lo) s_lo.
+//! ```
+//!
+//! With a constant state the boundary terms cancel the row sums exactly, so uniform flow stays
+//! uniform (also with moving ends, `tests/fvpm_scheme.rs`). The exact solution outside the
+//! material interval (e.g. gas that flows in through x = 1 in Toro's test 5) is not
+//! represented. On a periodic domain every particle has images one period away and there are no
+//! boundary terms.
 
 use crate::euler::Primitive;
 

@@ -16,7 +16,10 @@ pub const DEFAULT_POSITIVITY_FLOOR: f64 = 1e-12;
 pub const DEFAULT_GAUSS_POINTS: usize = 4;
 
 /// Default smoothing length in units of the initial particle spacing Δx: h = Δx, so that the
-/// top-hat is the grid cell and a support-2h kernel overlaps its two neighbours on each side.
+/// top-hat is the grid cell (it needs h ≥ Δx to cover the line) and a support-2h kernel
+/// overlaps its two neighbours on each side. For the smooth kernels a narrower h is more
+/// accurate (h = 0.75 Δx meets the Sod target; table in the module documentation), and
+/// the shipped scenes set it with `smoothing_length = { factor = 0.75 }`.
 pub const DEFAULT_SMOOTHING_FACTOR: f64 = 1.0;
 
 /// Default Verlet skin of the neighbour list, in units of h.

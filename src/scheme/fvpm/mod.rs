@@ -21,7 +21,8 @@
 //! | γ_ij, β_ij, V_i by quadrature (rule and cost) | `geometry.rs` |
 //! | the right-hand side (3.5) and the volume equation | `rhs.rs` |
 //! | particle velocity: fixed, Lagrangian, ALE | `motion.rs` |
-//! | transmissive / wall / periodic ends | `boundary.rs` |
+//! | transmissive / wall / periodic ends (moving transmissive ends) | `boundary.rs` |
+//! | MUSCL states on particles | `reconstruction.rs` |
 //! | scene assembly | `scene.rs` |
 //!
 //! # State vector
@@ -35,7 +36,42 @@
 //! the seed's own form is [`MovingTerm::Seed`] (unstable with Lagrangian particles on Sod),
 //! its donor-cell form [`MovingTerm::Upwind`].
 //!
-//! Only first-order (piecewise-constant) states are implemented; 2D and 3D are not.
+//! The flux states are the particle states (first order) or MUSCL on particles
+//! (`reconstruction.rs`, the shared limiters). 2D and 3D are not implemented.
+//!
+//! # Accuracy: kernel width, motion, flux (Sod, 400 particles, t = 0.2)
+//! L1(ρ) (volume-weighted, against the exact solution at the particles), cubic spline, RK4 at
+//! Courant 0.5, 4 Gauss points, first order unless stated (measured 2026-12-13 by
+//! `tests/fvpm_accuracy.rs` and a sweep of `smoothing_factor` with the same setup):
+//!
+//! | h/Δx | fixed, van Leer | fixed, HLLC | Lagrangian, van Leer | Lagrangian, HLLC |
+//! | --- | --- | --- | --- | --- |
+//! | 0.4, 0.5 | 8.756e-3 | 8.429e-3 | uncovered at t ≈ 0.005–0.01 | uncovered |
+//! | 0.75 | 9.066e-3 | 8.733e-3 | 1.140e-2 | 8.410e-3 |
+//! | 1.0 (default) | 1.055e-2 | 1.019e-2 | 1.178e-2 | 9.021e-3 |
+//! | 1.5 | 1.366e-2 | 1.323e-2 | — | — |
+//!
+//! With h ≤ Δx/2 a cubic spline overlaps only its nearest neighbours, β_{i,i±1} = ±1 and the
+//! fixed-particle scheme is the grid scheme (HLLC 8.43e-3, as `scenes/sod_fv.toml`); a wider
+//! kernel couples more particles and smears more. Fixed particles meet the 1.0e-2 for
+//! h ≤ 0.75 Δx (observed order 0.653 over 100 → 800 at 0.75). MUSCL, fixed, h = 0.75 Δx: van
+//! Leer limiter 1.994e-3, minmod 2.879e-3 (h = Δx, minmod: 5.011e-3; h = 0.5 Δx, van Leer
+//! limiter: 1.478e-3); Lagrangian, h = 0.75 Δx, van Leer limiter: van Leer flux 3.470e-3, HLLC
+//! 1.826e-3.
+//!
+//! Lagrangian particles do *not* beat fixed ones with the van Leer flux, for two reasons the
+//! error by region shows (h = 0.75 Δx; rarefaction x < 0.486, contact region to 0.77, shock
+//! beyond): fixed/van Leer 4.71e-3, 3.40e-3, 0.96e-3; Lagrangian/van Leer 5.90e-3, 4.84e-3,
+//! 0.67e-3; Lagrangian/HLLC 5.37e-3, 2.45e-3, 0.59e-3. (1) In the face frame the contact is at
+//! rest, and van Leer's flux-vector splitting has the mass flux (ρ_L c_L − ρ_R c_R)/4 ≠ 0 at zero
+//! Mach number: it diffuses a contact at rest (HLLC does not, and halves the contact error).
+//! (2) h is fixed in time, so the particles that spread to 2.35 Δx in the rarefaction resolve it
+//! with fewer particles, while the compressed ones between contact and shock overlap more
+//! neighbours than needed. The formulation itself is consistent: the face-frame flux makes a
+//! uniform state stay uniform to round-off with moving particles and moving ends
+//! (`tests/fvpm_scheme.rs`). A smoothing length that follows the spacing (which adds ∂W/∂h
+//! terms to eq. 3.5 and the volume equation) is not implemented; the Lagrangian target
+//! 6.5e-3 is not met.
 //!
 //! # Example
 //!

@@ -111,9 +111,8 @@ fn linear_faces(
     gap_below: f64,
     gap_above: f64,
 ) -> Option<(Primitive<1>, Primitive<1>)> {
-    let slope = |m: f64, c: f64, p: f64| {
-        limiter.limited_slope((c - m) / gap_below, (p - c) / gap_above)
-    };
+    let slope =
+        |m: f64, c: f64, p: f64| limiter.limited_slope((c - m) / gap_below, (p - c) / gap_above);
     let s_rho = slope(minus.rho, centre.rho, plus.rho);
     let s_u = slope(minus.velocity[0], centre.velocity[0], plus.velocity[0]);
     let s_p = slope(minus.p, centre.p, plus.p);
@@ -151,13 +150,7 @@ mod tests {
         let muscl = Reconstruction::Muscl(Limiter::VanLeer);
         let (mut order, mut lower, mut upper) = (Vec::new(), Vec::new(), Vec::new());
         particle_face_states(
-            muscl,
-            &positions,
-            &states,
-            None,
-            &mut order,
-            &mut lower,
-            &mut upper,
+            muscl, &positions, &states, None, &mut order, &mut lower, &mut upper,
         );
         for k in 1..3 {
             let grid = muscl.face_states(&states[k - 1], &states[k], &states[k + 1]);

@@ -6,6 +6,7 @@ use super::motion::{Motion, MovingTerm};
 use super::test_functions::TestFunction;
 use crate::flux::Flux;
 use crate::kernel::KernelKind;
+use crate::reconstruction::Reconstruction;
 use std::fmt;
 
 /// Default clamp of ρ and p inside the right-hand side (as `fv::DEFAULT_POSITIVITY_FLOOR`).
@@ -15,7 +16,10 @@ pub const DEFAULT_POSITIVITY_FLOOR: f64 = 1e-12;
 pub const DEFAULT_GAUSS_POINTS: usize = 4;
 
 /// Default smoothing length in units of the initial particle spacing Δx: h = Δx, so that the
-/// top-hat is the grid cell and a support-2h kernel overlaps its two neighbours on each side.
+/// top-hat is the grid cell (it needs h ≥ Δx to cover the line) and a support-2h kernel
+/// overlaps its two neighbours on each side. For the smooth kernels a narrower h is more
+/// accurate (h = 0.75 Δx meets the Sod target; table in the module documentation), and
+/// the shipped scenes set it with `smoothing_length = { factor = 0.75 }`.
 pub const DEFAULT_SMOOTHING_FACTOR: f64 = 1.0;
 
 /// Default Verlet skin of the neighbour list, in units of h.
@@ -38,6 +42,9 @@ pub struct FvpmConfig {
     pub motion: Motion,
     /// The states of the particle-motion term of eq. 3.5 (irrelevant for fixed particles).
     pub moving_term: MovingTerm,
+    /// Face states of the fluxes: the particle states (first order) or MUSCL on particles
+    /// (`reconstruction.rs`).
+    pub reconstruction: Reconstruction,
     /// Gauss–Legendre points per piece of the geometry quadrature (1 ≤ n ≤ 8).
     pub gauss_points: usize,
     /// Verlet skin of the neighbour list in units of h (≥ 0).
@@ -149,6 +156,7 @@ impl FvpmConfig {
             smoothing_factor: DEFAULT_SMOOTHING_FACTOR,
             motion: Motion::Fixed,
             moving_term: MovingTerm::RelativeFlux,
+            reconstruction: Reconstruction::FirstOrder,
             gauss_points: DEFAULT_GAUSS_POINTS,
             skin_factor: DEFAULT_SKIN_FACTOR,
             positivity_floor: DEFAULT_POSITIVITY_FLOOR,

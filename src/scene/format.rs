@@ -67,7 +67,7 @@
 //!                                  # (default minmod); refused with first_order
 //! # Scheme-specific keys (a key the chosen kind does not read is refused by name):
 //! # kernel = "wendland_c2"         # sph, fvpm (also top_hat), kpm: a pmol kernel name
-//! # density = "summation"          # sph: summation | continuity
+//! # density = "summation"          # sph: summation | continuity | continuity_volume
 //! # artificial_viscosity = { alpha = 1.0, beta = 2.0, epsilon = 0.01 }   # sph; absent = off
 //! # smoothing_length = { factor = 1.3 }   # sph: h = η (m/ρ)^{1/d}, or { fixed = 0.01 }
 //! # motion = "lagrangian"          # fvpm: fixed | lagrangian | ale
@@ -76,6 +76,13 @@
 //! # equilibrium = "maxwellian"     # kpm: maxwellian | kaniel | three_delta
 //! # collisions = "projection"      # kpm: projection | bgk | dsmc | none
 //! # interpolation = "kernel"       # kpm: kernel | cells (seed eq. 4.4)
+//! # energy = "one_sided"           # sph: symmetric | one_sided form of seed eq. 2.8
+//!                                  # (default symmetric; one_sided keeps u > 0 at strong shocks)
+//! # density_diffusion = 0.1        # sph with a continuity density: δ of the δ-SPH term
+//!                                  # (Molteni & Colagrossi 2009); absent = off
+//! # fluid_box = { lo = [0.0, 0.0], hi = [1.0, 2.0] }   # sph with walls: the fluid fills only
+//!                                  # this box at t = 0 (default the whole domain); the rest of
+//!                                  # the walled domain is empty (free surface)
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -276,6 +283,20 @@ pub struct SchemeSection {
     pub collisions: Option<String>,
     /// kpm: kernel | cells (how macroscopic fields are interpolated, seed eq. 4.4).
     pub interpolation: Option<String>,
+    /// sph: symmetric | one_sided form of the thermal energy equation (default symmetric).
+    pub energy: Option<String>,
+    /// sph: the box `{ lo, hi }` the fluid fills at t = 0 (default: the whole domain).
+    pub fluid_box: Option<BoxSection>,
+    /// sph: δ of the δ-SPH density diffusion added to density by continuity (absent: off).
+    pub density_diffusion: Option<f64>,
+}
+
+/// `fluid_box = { lo = [..], hi = [..] }`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSection {
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
 }
 
 /// `artificial_viscosity = { alpha, beta, epsilon }`.
@@ -330,6 +351,9 @@ impl SchemeSection {
         add(self.equilibrium.is_some(), "equilibrium");
         add(self.collisions.is_some(), "collisions");
         add(self.interpolation.is_some(), "interpolation");
+        add(self.energy.is_some(), "energy");
+        add(self.fluid_box.is_some(), "fluid_box");
+        add(self.density_diffusion.is_some(), "density_diffusion");
         keys
     }
 }

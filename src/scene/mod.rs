@@ -32,6 +32,9 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "density",
             "artificial_viscosity",
             "smoothing_length",
+            "energy",
+            "fluid_box",
+            "density_diffusion",
         ],
         "fvpm" => &[
             "flux",

@@ -3,6 +3,7 @@
 
 use super::artificial_viscosity::ArtificialViscosity;
 use super::eos::EquationOfState;
+use super::thermal_energy::EnergyForm;
 use crate::kernel::KernelKind;
 use crate::neighbors::NeighborError;
 use std::fmt;
@@ -71,6 +72,38 @@ pub struct SphConfig<const D: usize> {
     pub positivity_floor: f64,
     /// Verlet skin of the neighbour list as a fraction of the interaction radius.
     pub skin_fraction: f64,
+    /// Form of the thermal energy equation (seed eq. 2.8; `thermal_energy.rs`).
+    pub energy_form: EnergyForm,
+    /// Where the state's density starts under [`DensityMethod::Continuity`].
+    pub initial_density: InitialDensity,
+    /// Which form of eq. 2.7 [`DensityMethod::Continuity`] integrates.
+    pub continuity_form: ContinuityForm,
+    /// δ of the density diffusion term (`density_diffusion.rs`) added to the continuity
+    /// equation; `None`: not evaluated.
+    pub density_diffusion: Option<f64>,
+}
+
+/// The form of the continuity equation (seed eq. 2.7; `density.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ContinuityForm {
+    /// dρ_i/dt = Σ_j m_j v_ij·∇W_ij (seed eq. 2.7 as written; scene `density = "continuity"`).
+    #[default]
+    Mass,
+    /// dρ_i/dt = ρ_i Σ_j (m_j/ρ_j) v_ij·∇W_ij (scene `density = "continuity_volume"`).
+    Volume,
+}
+
+/// The initial ρ_i of density by continuity (seed eq. 2.7).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum InitialDensity {
+    /// The summation density (2.6) of the initial particles: the two formulations then agree
+    /// at t = 0 (seed, after eq. 2.7). At a density jump it is the jump smoothed over a kernel
+    /// width, while u_i is the prescribed one, so p = (γ−1) ρ u is wrong there at t = 0.
+    #[default]
+    Summation,
+    /// The prescribed density of the initial condition: ρ, u and p are exact at t = 0, and a
+    /// contact discontinuity, which moves with the particles, stays sharp under eq. 2.7.
+    Prescribed,
 }
 
 /// A configuration or particle set the SPH scheme cannot run.
@@ -86,6 +119,7 @@ pub enum SphError {
     InvalidSmoothingLength(f64),
     InvalidArtificialViscosity(ArtificialViscosity),
     InvalidViscosity(f64),
+    InvalidDensityDiffusion(f64),
     InvalidGravity(Vec<f64>),
     InvalidFloor(f64),
     InvalidSkin(f64),
@@ -138,6 +172,10 @@ impl fmt::Display for SphError {
                 av.alpha, av.beta, av.epsilon
             ),
             Self::InvalidViscosity(nu) => write!(f, "viscosity nu = {nu} must be finite and ≥ 0"),
+            Self::InvalidDensityDiffusion(d) => write!(
+                f,
+                "density_diffusion δ = {d} must be finite and ≥ 0 (and needs density by continuity)"
+            ),
             Self::InvalidGravity(g) => write!(f, "gravity {g:?} must be finite"),
             Self::InvalidFloor(v) => write!(f, "positivity floor = {v} must be finite and > 0"),
             Self::InvalidSkin(v) => write!(f, "skin fraction = {v} must be finite and ≥ 0"),
@@ -198,6 +236,10 @@ impl<const D: usize> SphConfig<D> {
             gravity: None,
             positivity_floor: DEFAULT_POSITIVITY_FLOOR,
             skin_fraction: DEFAULT_SKIN_FRACTION,
+            energy_form: EnergyForm::Symmetric,
+            initial_density: InitialDensity::Summation,
+            continuity_form: ContinuityForm::Mass,
+            density_diffusion: None,
         };
         config.validate()?;
         Ok(config)
@@ -230,6 +272,11 @@ impl<const D: usize> SphConfig<D> {
         if let Some(av) = self.artificial_viscosity {
             if !av.is_valid() {
                 return Err(SphError::InvalidArtificialViscosity(av));
+            }
+        }
+        if let Some(delta) = self.density_diffusion {
+            if !(delta.is_finite() && delta >= 0.0) {
+                return Err(SphError::InvalidDensityDiffusion(delta));
             }
         }
         if let Some(nu) = self.viscosity {
@@ -268,6 +315,26 @@ impl<const D: usize> SphConfig<D> {
 
     pub fn with_gravity(mut self, g: Option<[f64; D]>) -> Self {
         self.gravity = g;
+        self
+    }
+
+    pub fn with_energy_form(mut self, form: EnergyForm) -> Self {
+        self.energy_form = form;
+        self
+    }
+
+    pub fn with_density_diffusion(mut self, delta: Option<f64>) -> Self {
+        self.density_diffusion = delta;
+        self
+    }
+
+    pub fn with_continuity_form(mut self, form: ContinuityForm) -> Self {
+        self.continuity_form = form;
+        self
+    }
+
+    pub fn with_initial_density(mut self, initial: InitialDensity) -> Self {
+        self.initial_density = initial;
         self
     }
 }

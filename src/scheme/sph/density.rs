@@ -37,3 +37,20 @@ pub fn summation_density<const D: usize, K: Kernel>(
 pub fn continuity_rate<const D: usize>(mass: f64, pair: &Pair<D>) -> f64 {
     mass * pair.dv_dot_grad
 }
+
+/// The pair's contribution ρ_i (m/ρ_j) (v_i − v_j)·∇W_ij to dρ_i/dt: eq. 2.7 with the
+/// neighbour's volume m/ρ_j in place of its mass, i.e. dρ_i/dt = ρ_i Σ_j V_j v_ij·∇W_ij, ρ_i
+/// times the SPH estimate of −∇·v (Monaghan 1992, sec. 2.3; Colagrossi & Landrini 2003,
+/// eq. 11). At a density jump with equal masses the mass form weights the sparse side's
+/// particles by m instead of by the volume they stand for, so it misjudges ∇·v there (on Sod
+/// the density of the particles that start at the contact drifts 7 % below m/Δx); the volume
+/// form does not.
+#[inline]
+pub fn continuity_rate_volume<const D: usize>(
+    mass: f64,
+    rho_i: f64,
+    rho_j: f64,
+    pair: &Pair<D>,
+) -> f64 {
+    rho_i * (mass / rho_j) * pair.dv_dot_grad
+}

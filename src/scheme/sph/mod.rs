@@ -22,6 +22,7 @@
 //! | particle sets, lattices, buffer particles | `particles.rs` |
 //! | pair geometry, symmetrised ∇W_ij | `pair.rs` |
 //! | density by summation / continuity (2.6, 2.7) | `density.rs` |
+//! | δ-SPH density diffusion (Molteni & Colagrossi 2009) | `density_diffusion.rs` |
 //! | pressure force (2.5) | `momentum.rs` |
 //! | artificial viscosity (2.12) | `artificial_viscosity.rs` |
 //! | thermal energy, symmetric form (2.8) | `thermal_energy.rs` |
@@ -58,13 +59,14 @@
 //! `after_step` only once a particle is more than half a period outside the box (the search
 //! bins any position, so earlier wrapping would only restart multistep integrators needlessly).
 //! Transmissive ends are frozen buffer particles beyond the box (`particles.rs`), at their
-//! initial state with zero time derivatives. Walls are frozen boundary particles too, whose
+//! initial state, drifting with their initial velocity. Walls are frozen boundary particles too, whose
 //! pressure and density are extrapolated from the fluid at every evaluation (Adami et al.
 //! 2012; `walls.rs`); a fluid particle found beyond a wall stops the run with an error.
 
 mod artificial_viscosity;
 mod config;
 mod density;
+mod density_diffusion;
 mod eos;
 mod gravity;
 mod momentum;
@@ -80,9 +82,10 @@ mod walls;
 
 pub use artificial_viscosity::ArtificialViscosity;
 pub use config::{
-    DensityMethod, SmoothingLength, SphConfig, SphError, DEFAULT_POSITIVITY_FLOOR,
-    DEFAULT_SKIN_FRACTION,
+    ContinuityForm, DensityMethod, InitialDensity, SmoothingLength, SphConfig, SphError,
+    DEFAULT_POSITIVITY_FLOOR, DEFAULT_SKIN_FRACTION,
 };
+pub use thermal_energy::EnergyForm;
 pub use eos::EquationOfState;
 pub use particles::ParticleSet;
 pub use rhs::{Layout, PARALLEL_MIN_PARTICLES};
@@ -223,9 +226,10 @@ impl<const D: usize> SphScheme<D> {
                 }
             }
         }
-        if let Some(o) = layout.densities() {
+        if let (Some(o), InitialDensity::Summation) = (layout.densities(), config.initial_density) {
             // Continuity starts from the summation density of the same particles (seed: both
-            // formulations agree when the initial ρ is consistent with eq. 2.6).
+            // formulations agree when the initial ρ is consistent with eq. 2.6), or from the
+            // prescribed one (`InitialDensity::Prescribed`, already in x).
             let summed = scheme.summation_densities(&x)?;
             x[o..o + scheme.moving].copy_from_slice(&summed[..scheme.moving]);
             if let SmoothingLength::Variable { eta } = config.smoothing_length {
@@ -552,6 +556,7 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
         let mut rates = std::mem::take(&mut self.rates);
         rhs::fill_rates(&self.view(&self.neighbors), x, &self.properties, &mut rates);
         rhs::write_derivative(self.layout, self.moving, x, &rates, dxdt);
+        particles::drift_frozen(self.layout, self.moving, x, dxdt);
         self.rates = rates;
         let enabled = self.enabled_effects();
         for (count, on) in self.effect_counts.iter_mut().zip(enabled) {
@@ -608,7 +613,18 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
                 let u = self.layout.energies().map(|o| x[o + i]);
                 match (rho, u) {
                     (Some(r), _) if r.is_nan() || r <= 0.0 => Some(("density", r)),
-                    (_, Some(u)) if u.is_nan() || u < 0.0 => Some(("specific internal energy", u)),
+                    (_, Some(u)) if u.is_nan() || u < 0.0 => Some((
+                        match self.config.energy_form {
+                            EnergyForm::Symmetric => {
+                                "specific internal energy (the symmetric energy equation can \
+                                 cool a particle next to a much higher pressure below zero, \
+                                 e.g. at a pressure jump of 10⁵; scheme.energy = \"one_sided\" \
+                                 keeps u > 0 there)"
+                            }
+                            EnergyForm::OneSided => "specific internal energy",
+                        },
+                        u,
+                    )),
                     _ => None,
                 }
             };
@@ -711,10 +727,18 @@ impl<const D: usize> Scheme for SphScheme<D> {
         let mut effects = vec![
             "inviscid_flux".to_string(),
             format!("eos = {}", self.config.eos.name()),
-            format!("density = {}", self.config.density.name()),
+            match (self.config.density, self.config.continuity_form) {
+                (DensityMethod::Continuity, ContinuityForm::Volume) => {
+                    "density = continuity_volume".to_string()
+                }
+                (density, _) => format!("density = {}", density.name()),
+            },
         ];
         if self.layout.energy {
-            effects.push("thermal_energy".to_string());
+            effects.push(format!(
+                "thermal_energy ({})",
+                self.config.energy_form.name()
+            ));
         }
         if self.config.artificial_viscosity.is_some() {
             effects.push("artificial_viscosity".to_string());

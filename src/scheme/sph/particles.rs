@@ -1,9 +1,22 @@
 //! Particle sets: equal-mass particles with their prescribed initial state, and the lattices
 //! scenes start from. Particles `moving..` are frozen buffer particles: they keep their initial
-//! state (their time derivatives are zero) and serve as the neighbours that make a
-//! transmissive end look like an unbounded medium.
+//! state and serve as the neighbours that make a transmissive end look like an unbounded
+//! medium. They drift with their prescribed velocity (dx/dt = v, dv/dt = dρ/dt = du/dt = 0,
+//! [`drift_frozen`]): a buffer of an inflow or outflow state (Toro tests 1, 4, 5, Noh) then
+//! moves with the fluid next to it instead of opening a void between itself and the fluid.
+//! Wall particles have zero velocity and stay put.
 
+use super::rhs::Layout;
 use crate::euler::Primitive;
+
+/// Sets dx/dt = v for the frozen particles `moving..` of the state x (their velocity is
+/// constant, so a buffer moves ballistically: exactly the pre-shock motion of Noh's cold
+/// inflow, and the uniform translation of a constant inflow or outflow state).
+pub fn drift_frozen(layout: Layout, moving: usize, x: &[f64], dxdt: &mut [f64]) {
+    let d = layout.dimension;
+    let v = layout.velocities();
+    dxdt[moving * d..v].copy_from_slice(&x[v + moving * d..2 * v]);
+}
 
 /// Equal-mass particles with prescribed ρ, v, p; particles `moving..len()` are frozen.
 #[derive(Clone, Debug, PartialEq)]
@@ -143,6 +156,21 @@ impl<const D: usize> ParticleSet<D> {
     }
 }
 
+impl<const D: usize> ParticleSet<D> {
+    /// Keeps the moving particles for which `keep(x)` holds (all frozen ones stay): a partial
+    /// fill of a lattice (`scheme.fluid_box`), whose wall layers still line the whole box.
+    pub fn retain_moving(&mut self, keep: impl Fn(&[f64; D]) -> bool) {
+        let kept: Vec<usize> = (0..self.len())
+            .filter(|&i| i >= self.moving || keep(&self.positions[i]))
+            .collect();
+        self.moving = kept.iter().filter(|&&i| i < self.moving).count();
+        self.positions = kept.iter().map(|&i| self.positions[i]).collect();
+        self.velocities = kept.iter().map(|&i| self.velocities[i]).collect();
+        self.densities = kept.iter().map(|&i| self.densities[i]).collect();
+        self.pressures = kept.iter().map(|&i| self.pressures[i]).collect();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -171,6 +199,21 @@ mod tests {
             .iter()
             .all(|x| x[0] < 0.0 || x[0] > 1.0));
         assert_eq!(set.len() - set.moving, 40 + 5);
+    }
+
+    #[test]
+    fn retain_moving_keeps_the_frozen_layers() {
+        let w = |_: &[f64; 2]| Primitive {
+            rho: 1.0,
+            velocity: [0.0; 2],
+            p: 1.0,
+        };
+        let mut set = ParticleSet::lattice([0.0; 2], [1.0, 1.0], 10, [true; 2], 0.2, w);
+        let frozen = set.len() - set.moving;
+        set.retain_moving(|x| x[0] < 0.3 && x[1] < 0.5);
+        assert_eq!(set.moving, 15);
+        assert_eq!(set.len() - set.moving, frozen);
+        assert!(set.positions[..15].iter().all(|x| x[0] < 0.3 && x[1] < 0.5));
     }
 
     #[test]

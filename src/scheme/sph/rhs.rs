@@ -7,11 +7,12 @@ use rayon::prelude::*;
 
 use super::artificial_viscosity::ArtificialViscosity;
 use super::config::{DensityMethod, SphConfig};
-use super::density::{continuity_rate, summation_density};
+use super::config::ContinuityForm;
+use super::density::{continuity_rate, continuity_rate_volume, summation_density};
+use super::density_diffusion::diffusion_rate;
 use super::gravity::add_gravity;
 use super::momentum::{add_pressure_force, pressure_over_rho_squared};
 use super::pair::Pair;
-use super::thermal_energy::energy_rate;
 use super::viscosity::{add_viscous_force, morris_factor};
 use crate::neighbors::{Domain, NeighborList};
 
@@ -165,20 +166,31 @@ impl<const D: usize> View<'_, D> {
                 continue;
             };
             let p_j = &props[j];
-            let mut factor = p_i.pressure_over_rho2 + p_j.pressure_over_rho2;
-            if let Some(av) = av {
-                factor += av.pi(
+            let pi = match av {
+                Some(av) => av.pi(
                     &pair,
                     0.5 * (p_i.sound_speed + p_j.sound_speed),
                     0.5 * (p_i.rho + p_j.rho),
-                );
-            }
+                ),
+                None => 0.0,
+            };
+            let factor = p_i.pressure_over_rho2 + p_j.pressure_over_rho2 + pi;
             add_pressure_force(&mut out.acceleration, m, factor, &pair);
             if energy {
-                out.energy += energy_rate(m, factor, &pair);
+                out.energy +=
+                    self.config
+                        .energy_form
+                        .rate(m, p_i.pressure_over_rho2, factor, pi, &pair);
             }
             if continuity {
-                out.density += continuity_rate(m, &pair);
+                out.density += match self.config.continuity_form {
+                    ContinuityForm::Mass => continuity_rate(m, &pair),
+                    ContinuityForm::Volume => continuity_rate_volume(m, p_i.rho, p_j.rho, &pair),
+                };
+                if let Some(delta) = self.config.density_diffusion {
+                    let c = 0.5 * (p_i.sound_speed + p_j.sound_speed);
+                    out.density += diffusion_rate(delta, m, p_i.rho, p_j.rho, c, &pair);
+                }
             }
             if let Some(nu) = nu {
                 let k = morris_factor(nu, p_i.rho, p_j.rho, &pair);

@@ -4,12 +4,22 @@
 //! | --- | --- |
 //! | `scheme.resolution` | particles per unit length (of the left state for a Riemann problem) |
 //! | `scheme.kernel` | a [`KernelKind`] name (default `cubic_spline`) |
-//! | `scheme.density` | `summation` (default) or `continuity` |
+//! | `scheme.density` | `summation` (default), `continuity` (seed eq. 2.7) or `continuity_volume` (ρ_i Σ_j (m/ρ_j) v_ij·∇W_ij, [`ContinuityForm::Volume`]) |
 //! | `scheme.artificial_viscosity` | `{ alpha, beta, epsilon }`; absent: off |
 //! | `scheme.smoothing_length` | `{ factor = η }`: h_i = η (m/ρ_i)^{1/d} (default η = [`DEFAULT_ETA`]), or `{ fixed = h }` |
+//! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009, `density_diffusion.rs`), continuity only; absent: off |
+//! | `scheme.energy` | `symmetric` (default) or `one_sided` form of seed eq. 2.8 ([`EnergyForm`]) |
+//! | `scheme.fluid_box` | `{ lo, hi }`: with `[initial.uniform]`, only the lattice particles inside this box are fluid at t = 0 (partial fill, e.g. a water column or a tank with a free surface); wall layers line the whole domain |
 //! | `physics.eos` | `ideal_gas`; `isentropic` (K = p/ρ^γ of the uniform state); `tait` (ρ₀ = ρ and c₀ = √(γ p/ρ) of the uniform state, so that the scene's p is the Tait stiffness ρ₀c₀²/γ) |
 //! | `physics.viscosity`, `physics.gravity` | the Morris viscous term and the body force |
 //! | `domain.boundary` | `periodic`; `transmissive` (frozen buffer particles [`BUFFER_SUPPORTS`] kernel supports wide beyond the ends); `wall` (Adami boundary particles, [`WALL_SUPPORTS`] supports deep, `walls.rs`; with lattice initial conditions, and not mixed with transmissive axes) |
+//!
+//! With density by continuity a scene starts from the summation density of its particles
+//! ([`InitialDensity::Summation`]), except with a `fluid_box`, where it starts from the
+//! prescribed density ([`InitialDensity::Prescribed`]): the summation density of a particle
+//! at a free surface lacks the missing neighbours' share and would start the surface with a
+//! tension. (On Sod the prescribed, sharp start measured L1 = 1.41e-2 against 1.21e-2 for the
+//! summed one.)
 //!
 //! `[initial.riemann]` is 1D only, with the ideal gas; `[initial.uniform]` is a lattice in
 //! 1/2/3D ([`ParticleSet::lattice`]). `[initial.taylor_green]` is a lattice on the periodic
@@ -17,8 +27,8 @@
 //! Ma = U/c0 through p0 = ρ U²/(γ Ma²) (e.g. γ = 1, ρ = U = 1: p0 = 1/Ma², 100 for Ma = 0.1).
 
 use super::{
-    ArtificialViscosity, DensityMethod, EquationOfState, ParticleSet, SmoothingLength, SphConfig,
-    SphScheme, WALL_SUPPORTS,
+    ArtificialViscosity, ContinuityForm, DensityMethod, EnergyForm, EquationOfState, InitialDensity, ParticleSet,
+    SmoothingLength, SphConfig, SphScheme, WALL_SUPPORTS,
 };
 use crate::kernel::{Kernel, KernelKind};
 use crate::scene::{AxisBoundary, InitialCondition, Scene, SceneError};
@@ -80,12 +90,14 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
     };
     let kernel = KernelKind::from_name(options.kernel.as_deref().unwrap_or("cubic_spline"))
         .map_err(|e| error(format!("scheme.kernel: {e}")))?;
-    let density = match options.density.as_deref().unwrap_or("summation") {
-        "summation" => DensityMethod::Summation,
-        "continuity" => DensityMethod::Continuity,
+    let (density, continuity_form) = match options.density.as_deref().unwrap_or("summation") {
+        "summation" => (DensityMethod::Summation, ContinuityForm::Mass),
+        "continuity" => (DensityMethod::Continuity, ContinuityForm::Mass),
+        "continuity_volume" => (DensityMethod::Continuity, ContinuityForm::Volume),
         other => {
             return Err(error(format!(
-                "scheme.density: unknown '{other}'; expected summation or continuity"
+                "scheme.density: unknown '{other}'; expected summation, continuity or \
+                 continuity_volume"
             )))
         }
     };
@@ -109,6 +121,37 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             beta: a.beta,
             epsilon: a.epsilon,
         });
+    if options.density_diffusion.is_some() && density != DensityMethod::Continuity {
+        return Err(error(
+            "scheme.density_diffusion acts on density by continuity only",
+        ));
+    }
+    let energy_form = match options.energy.as_deref() {
+        None => EnergyForm::Symmetric,
+        Some(name) => EnergyForm::from_name(name).ok_or_else(|| {
+            error(format!(
+                "scheme.energy: unknown '{name}'; expected symmetric or one_sided"
+            ))
+        })?,
+    };
+    let fluid_box = match &options.fluid_box {
+        None => None,
+        Some(b) => {
+            let lo_box: [f64; D] = b.lo.clone().try_into().map_err(|_| shape())?;
+            let hi_box: [f64; D] = b.hi.clone().try_into().map_err(|_| shape())?;
+            if (0..D).any(|k| !(lo[k] <= lo_box[k] && lo_box[k] < hi_box[k] && hi_box[k] <= hi[k]))
+            {
+                return Err(error(format!(
+                    "scheme.fluid_box {lo_box:?}..{hi_box:?} must be a non-empty box inside \
+                     the domain {lo:?}..{hi:?}"
+                )));
+            }
+            if !matches!(scene.initial, InitialCondition::Uniform { .. }) {
+                return Err(error("scheme.fluid_box needs [initial.uniform]"));
+            }
+            Some((lo_box, hi_box))
+        }
+    };
     let gamma = scene.initial.gamma();
     let per_unit_length = scene.scheme.resolution;
     let h_estimate = |spacing: f64| match smoothing_length {
@@ -162,9 +205,18 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             let spacing = 1.0 / per_unit_length as f64;
             let width = frozen_supports * kernel.support() * h_estimate(spacing);
             let buffer = periodic.map(|p| !p);
-            let set = ParticleSet::lattice(lo, hi, per_unit_length, buffer, width, |x| {
+            let mut set = ParticleSet::lattice(lo, hi, per_unit_length, buffer, width, |x| {
                 scene.initial.primitive(x)
             });
+            if let Some((lo_box, hi_box)) = fluid_box {
+                set.retain_moving(|x| (0..D).all(|k| lo_box[k] < x[k] && x[k] < hi_box[k]));
+                if set.moving == 0 {
+                    return Err(error(
+                        "scheme.fluid_box holds no lattice particle; enlarge it or raise \
+                         scheme.resolution",
+                    ));
+                }
+            }
             (eos, set)
         }
         // The Taylor–Green vortex: a lattice with the exact velocity field on the periodic unit
@@ -194,17 +246,32 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             (eos, set)
         }
         // The radially symmetric problems on a lattice (equal spacing, masses from the
-        // density); ideal gas only. Not yet validated against their exact solutions.
+        // density); ideal gas only. Noh's buffers drift with the cold inflow (`particles.rs`);
+        // Sedov's deposit is rescaled to the exact blast energy (`rescale_sedov_deposit`).
         InitialCondition::Sedov { .. } | InitialCondition::Noh { .. } => {
             if scene.physics.eos != "ideal_gas" {
                 return Err(error("Sedov and Noh problems need eos = \"ideal_gas\""));
             }
             let spacing = 1.0 / per_unit_length as f64;
-            let width = frozen_supports * kernel.support() * h_estimate(spacing);
-            let buffer = periodic.map(|p| !p);
-            let set = ParticleSet::lattice(lo, hi, per_unit_length, buffer, width, |x| {
+            // Sedov's ambient gas is cold (p ≈ 0) and at rest: an open edge without buffer
+            // particles exerts no force on it, and the blast must not reach the box anyway.
+            let width = match scene.initial {
+                InitialCondition::Sedov { .. } if !any_wall => 0.0,
+                _ => frozen_supports * kernel.support() * h_estimate(spacing),
+            };
+            let buffer = periodic.map(|p| !p && width > 0.0);
+            let mut set = ParticleSet::lattice(lo, hi, per_unit_length, buffer, width, |x| {
                 scene.initial.primitive(x)
             });
+            if let InitialCondition::Sedov {
+                energy,
+                radius,
+                p_ambient,
+                ..
+            } = scene.initial
+            {
+                rescale_sedov_deposit(&mut set, &lo, &hi, gamma, energy, radius, p_ambient)?;
+            }
             (EquationOfState::IdealGas { gamma }, set)
         }
     };
@@ -217,7 +284,73 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
         .with_artificial_viscosity(artificial_viscosity)
         .with_walls(walls)
         .with_viscosity(scene.physics.viscosity)
-        .with_gravity(gravity);
+        .with_gravity(gravity)
+        .with_energy_form(energy_form)
+        .with_continuity_form(continuity_form)
+        .with_density_diffusion(options.density_diffusion)
+        .with_initial_density(if fluid_box.is_some() {
+            InitialDensity::Prescribed
+        } else {
+            InitialDensity::Summation
+        });
     config.validate().map_err(error)?;
     SphScheme::new(config, particles).map_err(error)
 }
+
+/// The share of the Sedov blast energy `energy` (of the full line/circle/sphere) that lies in
+/// the box: 1 per axis whose interval holds [−r, r], ½ per axis with a face on the symmetry
+/// plane x_k = 0 (the ball is mirror-symmetric, so the shares multiply); `None` for any other
+/// cut.
+fn sedov_energy_share<const D: usize>(lo: &[f64; D], hi: &[f64; D], radius: f64) -> Option<f64> {
+    let mut share = 1.0;
+    for k in 0..D {
+        if lo[k] <= -radius && hi[k] >= radius {
+            continue;
+        }
+        if (lo[k] == 0.0 && hi[k] >= radius) || (hi[k] == 0.0 && lo[k] <= -radius) {
+            share *= 0.5;
+        } else {
+            return None;
+        }
+    }
+    Some(share)
+}
+
+/// Scales the pressure of the moving particles inside the Sedov deposit ball so that their
+/// thermal energy Σ m p/((γ−1)ρ) above the ambient one is exactly the box's share of the blast
+/// energy. A lattice holds a number of particles in the ball that is not |B_r|/Δx^d, so the
+/// unscaled deposit of `initial.rs` would put a different energy into the SPH run than the
+/// exact solution (`exact::sedov`) assumes, and the shock radius would be off by the fifth (3D)
+/// or quarter (2D) root of that ratio. A box the share is not known for keeps the deposit.
+fn rescale_sedov_deposit<const D: usize>(
+    set: &mut ParticleSet<D>,
+    lo: &[f64; D],
+    hi: &[f64; D],
+    gamma: f64,
+    energy: f64,
+    radius: f64,
+    p_ambient: f64,
+) -> Result<(), SceneError> {
+    let inside: Vec<usize> = (0..set.moving)
+        .filter(|&i| set.positions[i].iter().map(|c| c * c).sum::<f64>() < radius * radius)
+        .collect();
+    if inside.is_empty() {
+        return Err(error(format!(
+            "the Sedov deposit radius {radius} holds no particle; raise initial.sedov.radius \
+             or scheme.resolution"
+        )));
+    }
+    let Some(share) = sedov_energy_share(lo, hi, radius) else {
+        return Ok(());
+    };
+    let deposited: f64 = inside
+        .iter()
+        .map(|&i| set.mass * (set.pressures[i] - p_ambient) / ((gamma - 1.0) * set.densities[i]))
+        .sum();
+    let scale = share * energy / deposited;
+    for &i in &inside {
+        set.pressures[i] = p_ambient + scale * (set.pressures[i] - p_ambient);
+    }
+    Ok(())
+}
+

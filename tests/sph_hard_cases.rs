@@ -9,8 +9,9 @@
 //! errors against the exact solutions are pinned as regressions (tolerances stated at each pin;
 //! they are tight so that any change of the scheme shows, not physical accuracy bounds).
 //!
-//! Toro test 3 and its moving variant, test 5, run at full strength with the default CFL; what
-//! they measure is reported (tables in scenes/README.md).
+//! Toro test 3 and its moving variant, test 5, and the Sedov blasts run at full strength with the
+//! seed's one-sided energy equation (2.8); with the symmetric form they stop at the first step
+//! with an error naming the particle whose u < 0 (tested for test 3).
 
 use std::path::Path;
 
@@ -147,6 +148,23 @@ fn toro_test5_moving_strong_shock() {
     assert_pinned("Toro 5 L1", l1, TORO_L1[4], 1e-4);
 }
 
+/// Toro test 3 with the symmetric energy equation: the first low-pressure particle next to the
+/// 10⁵ pressure jump is cooled below u = 0 in the first step, and the run stops with an error
+/// that names the particle, the quantity and the remedy.
+#[test]
+fn toro_test3_with_the_symmetric_energy_form_stops_with_a_named_error() {
+    let Err(message) = run_scene(
+        "scenes/toro_test3_sph.toml",
+        &["scheme.resolution=200", "scheme.energy=\"symmetric\""],
+    ) else {
+        panic!("the symmetric form ran Toro test 3 through");
+    };
+    eprintln!("{message}");
+    assert!(message.contains("SPH particle 100"), "{message}");
+    assert!(message.contains("specific internal energy"), "{message}");
+    assert!(message.contains("one_sided"), "{message}");
+}
+
 /// Bound on the Toro energy defect. It is not round-off: a buffer particle is frozen, so of the
 /// energy a fluid–buffer pair exchanges only the fluid particle's half is booked (measured
 /// 1.96e-3, −1.64e-3, −1.8e-5, 2.93e-3, −2.14e-3 for tests 1–5).
@@ -154,7 +172,13 @@ const ENERGY_DEFECT: f64 = 4e-3;
 
 /// Measured L1(ρ) on [0, 1] of Toro tests 1–5 at 200 particles per unit length in the left
 /// state (test 4: 100).
-const TORO_L1: [f64; 5] = [1.344730e-2, 8.297884e-3, 4.460124e-2, 4.167302e-1, 4.463519e-2];
+const TORO_L1: [f64; 5] = [
+    1.344730e-2,
+    8.297884e-3,
+    4.460124e-2,
+    4.167302e-1,
+    4.463519e-2,
+];
 
 /// Radial profile: mean ρ over particles in bins of width `dr` out to `r_max`.
 fn radial_profile<const D: usize>(f: &Fields, dr: f64, r_max: f64) -> Vec<(f64, f64)> {
@@ -258,10 +282,11 @@ fn sedov_measure<const D: usize>(o: &Outcome, dr: f64) -> (f64, f64, f64) {
     let r_exact = exact.shock_radius(o.scene.t_end);
     let profile = radial_profile::<D>(&o.fields, dr, 1.0);
     eprintln!("profile {profile:?}");
-    let (r_peak, peak) = profile
-        .iter()
-        .copied()
-        .fold((0.0, 0.0), |best, b| if b.1 > best.1 { b } else { best });
+    let (r_peak, peak) =
+        profile
+            .iter()
+            .copied()
+            .fold((0.0, 0.0), |best, b| if b.1 > best.1 { b } else { best });
     (peak, r_peak, r_exact)
 }
 

@@ -221,3 +221,52 @@ fn hydrostatic_tank_settles_to_the_hydrostatic_pressure() {
     eprintln!("hydrostatic relative L2 of p: {error:e}");
     assert!((error - 0.1856).abs() < 0.005, "{error:e}");
 }
+
+/// The shipped free-surface tank (`scheme.fluid_box`: filled to H = 1 of a 1.5 tall tank):
+/// after settling, p against ρ₀ g (H − y) with the free surface setting the constant (no fit).
+/// Returns the relative L2 error and the extreme particle positions over the run.
+fn free_surface_tank(t_end: f64) -> (f64, Extremes<2>) {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hydrostatic_tank_free_surface_sph.toml");
+    let scene = Scene::load(&path, &[format!("t_end={t_end}")]).unwrap();
+    let mut scheme = build_scheme::<2>(&scene).unwrap();
+    let mut x = scheme.initial_state();
+    let mut cfg = RunConfig::new(
+        Method::Rk4,
+        StepControl::Cfl { courant: 0.3 },
+        0.0,
+        scene.t_end,
+    );
+    cfg.output_times = (1..400).map(|k| t_end * k as f64 / 400.0).collect();
+    let mut extremes = Extremes::<2>::new(scheme.moving());
+    run(&mut scheme, &mut x, &cfg, &mut extremes).unwrap();
+    let fields = scheme.fields(&x);
+    let (mut err2, mut ref2) = (0.0, 0.0);
+    for (i, p) in fields.p.iter().enumerate() {
+        let exact = 1.0 * 1.0 * (1.0 - fields.position[2 * i + 1]);
+        err2 += (p - exact).powi(2);
+        ref2 += exact * exact;
+    }
+    ((err2 / ref2).sqrt(), extremes)
+}
+
+#[test]
+fn free_surface_tank_settles_to_rho_g_depth_and_stays_inside() {
+    let (error, extremes) = free_surface_tank(6.0);
+    eprintln!(
+        "free-surface tank: relative L2 of p vs ρ g (H − y) = {error:e}; extremes {:?} {:?}",
+        extremes.lo, extremes.hi
+    );
+    // No particle left the tank through the floor or the side walls (the run would also
+    // have stopped at the first wall layer).
+    assert!(extremes.lo[0] > 0.0 && extremes.hi[0] < 1.0 && extremes.lo[1] > 0.0);
+    // Regression pin, ±1e-5 relative.
+    assert!(
+        (error - FREE_SURFACE_TANK_L2).abs() < 1e-5 * FREE_SURFACE_TANK_L2,
+        "{error:e}"
+    );
+}
+
+/// Measured at t = 6 (20 particles per unit length): 2.5 %, against 16–19 % for the closed
+/// tank above, whose constant is set by mass, not by a surface.
+const FREE_SURFACE_TANK_L2: f64 = 2.526190e-2;

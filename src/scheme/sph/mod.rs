@@ -85,11 +85,11 @@ pub use config::{
     ContinuityForm, DensityMethod, InitialDensity, SmoothingLength, SphConfig, SphError,
     DEFAULT_POSITIVITY_FLOOR, DEFAULT_SKIN_FRACTION,
 };
-pub use thermal_energy::EnergyForm;
 pub use eos::EquationOfState;
 pub use particles::ParticleSet;
 pub use rhs::{Layout, PARALLEL_MIN_PARTICLES};
 pub use scene::{build_from_scene, build_scheme, BUFFER_SUPPORTS, DEFAULT_ETA};
+pub use thermal_energy::EnergyForm;
 pub use walls::WALL_SUPPORTS;
 
 use super::{Fields, Scheme, Totals};

@@ -6,8 +6,8 @@
 use rayon::prelude::*;
 
 use super::artificial_viscosity::ArtificialViscosity;
-use super::config::{DensityMethod, SphConfig};
 use super::config::ContinuityForm;
+use super::config::{DensityMethod, SphConfig};
 use super::density::{continuity_rate, continuity_rate_volume, summation_density};
 use super::density_diffusion::diffusion_rate;
 use super::gravity::add_gravity;

@@ -27,8 +27,8 @@
 //! Ma = U/c0 through p0 = ρ U²/(γ Ma²) (e.g. γ = 1, ρ = U = 1: p0 = 1/Ma², 100 for Ma = 0.1).
 
 use super::{
-    ArtificialViscosity, ContinuityForm, DensityMethod, EnergyForm, EquationOfState, InitialDensity, ParticleSet,
-    SmoothingLength, SphConfig, SphScheme, WALL_SUPPORTS,
+    ArtificialViscosity, ContinuityForm, DensityMethod, EnergyForm, EquationOfState,
+    InitialDensity, ParticleSet, SmoothingLength, SphConfig, SphScheme, WALL_SUPPORTS,
 };
 use crate::kernel::{Kernel, KernelKind};
 use crate::scene::{AxisBoundary, InitialCondition, Scene, SceneError};
@@ -353,4 +353,3 @@ fn rescale_sedov_deposit<const D: usize>(
     }
     Ok(())
 }
-

@@ -95,6 +95,25 @@ fn sod_with_continuity_density_is_pinned() {
     assert_pinned("continuity η = 1.0", l1, 8.6769455e-3);
 }
 
+/// Remedies tried for the continuity density at the contact (scheme.density, scheme.density_diffusion;
+/// `src/scheme/sph/density.rs`, `density_diffusion.rs`), none of which reaches 7e-3: the
+/// ρ_j-weighted (volume) form of eq. 2.7, 1.451e-2; δ-SPH density diffusion δ = 0.1 (Molteni &
+/// Colagrossi 2009), 1.355e-2 (δ = 0.3: 1.864e-2; it lowers the spike, L∞ 0.30 → 0.13, but
+/// smears the contact). Starting from the prescribed (sharp) density instead of the summation
+/// density gave 1.41e-2 (mass form) and 1.77e-2 (volume form). Pinned so that a change shows.
+#[test]
+fn sod_continuity_variants_are_pinned() {
+    let (l1, _) = scene_l1(&["scheme.density=\"continuity_volume\""]);
+    eprintln!("Sod SPH continuity, volume form: L1 = {l1:.7e}");
+    assert_pinned("continuity_volume", l1, 1.451399e-2);
+    let (l1, _) = scene_l1(&[
+        "scheme.density=\"continuity\"",
+        "scheme.density_diffusion=0.1",
+    ]);
+    eprintln!("Sod SPH continuity, δ-SPH δ = 0.1: L1 = {l1:.7e}");
+    assert_pinned("continuity + δ-SPH 0.1", l1, 1.354660e-2);
+}
+
 #[test]
 fn sod_error_converges_under_particle_refinement() {
     let resolutions = [100.0, 200.0, 400.0, 800.0];

@@ -33,6 +33,13 @@
 //! an impact it may enter this gap by a small fraction of the spacing (the tests measure how
 //! much). A fluid particle that reaches the first wall layer (too large a step, too weak a
 //! pressure) stops the run with an error naming it (`after_step`).
+//!
+//! Known limit (measured, not fixed): a strong shock running along a wall pushes fluid particles
+//! through it. The Sedov blast on a quadrant with walls on the symmetry axes (ideal gas,
+//! 40 particles per unit length) stops at t ≈ 0.17 with a fluid particle at the first wall
+//! layer, half a spacing beyond the face; the shipped Sedov scenes therefore use the open full
+//! plane. The Adami wall velocity for the viscous terms and a deeper look at the ideal-gas wall
+//! density are the next steps.
 
 use super::eos::EquationOfState;
 use super::momentum::pressure_over_rho_squared;

@@ -105,13 +105,13 @@ fn sod_with_continuity_density_is_pinned() {
 fn sod_continuity_variants_are_pinned() {
     let (l1, _) = scene_l1(&["scheme.density=\"continuity_volume\""]);
     eprintln!("Sod SPH continuity, volume form: L1 = {l1:.7e}");
-    assert_pinned("continuity_volume", l1, 1.451399e-2);
+    assert_pinned("continuity_volume", l1, 1.4513981e-2);
     let (l1, _) = scene_l1(&[
         "scheme.density=\"continuity\"",
         "scheme.density_diffusion=0.1",
     ]);
     eprintln!("Sod SPH continuity, δ-SPH δ = 0.1: L1 = {l1:.7e}");
-    assert_pinned("continuity + δ-SPH 0.1", l1, 1.354660e-2);
+    assert_pinned("continuity + δ-SPH 0.1", l1, 1.3546601e-2);
 }
 
 #[test]

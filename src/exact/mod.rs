@@ -9,6 +9,7 @@
 
 pub mod gresho;
 pub mod noh;
+pub mod piston;
 pub(crate) mod quadrature;
 pub mod riemann;
 pub mod sedov;

@@ -16,6 +16,9 @@
 //! hi = [1.0]                       # upper corner, `dimension` numbers, hi > lo on every axis
 //! boundary = "transmissive"        # transmissive | wall | periodic, one string for all axes
 //!                                  # or a list with one entry per axis
+//! # fluid_box = { lo = [0.0], hi = [1.0] }   # sph: fluid particles only inside this box (inside
+//!                                  # the domain); the rest of the domain is empty (vacuum, or
+//!                                  # the air above a free surface). Absent: the whole domain.
 //!
 //! # Exactly one initial condition:
 //! [initial.riemann]                # two constant states split by the plane x = x0
@@ -84,6 +87,19 @@
 //! # rtol = 1e-6                    # adaptive methods (tsit45, bdf, tr_bdf2, esdirk34): rtol,
 //! # atol = 1e-8                    #   and atol (default: atol = rtol)
 //! output_times = [0.05, 0.1]       # optional: snapshot times in (0, t_end)
+//!
+//! [[bodies]]                       # optional, sph only: rigid bodies (src/scheme/sph/bodies/),
+//!                                  # one table per body; their state is part of the ODE state
+//! name = "piston"                  # optional label (default body<k>)
+//! shape = "box"                    # box: an interval in 1D, an axis-aligned rectangle/cuboid
+//! center = [0.05]                  # centre, `dimension` numbers; the body lies inside the domain
+//! size = [0.1]                     # full edge lengths (> 0); put the faces on lattice cell faces
+//! motion = "free"                  # free (moved by the fluid) | prescribed (constant velocity)
+//! mass = 1.0                       # free: > 0 (per unit area in 1D, per unit depth in 2D)
+//! # inertia = 0.1                  # 2D free: moment of inertia (> 0; default M (w² + h²)/12)
+//! # velocity = [0.5]               # initial (free) or imposed (prescribed) velocity (default 0)
+//! # angular_velocity = 0.0         # 2D: initial or imposed angular velocity (default 0)
+//! # fixed = ["y", "angle"]         # free: locked degrees of freedom among x, y, z, angle
 //! ```
 
 use serde::Deserialize;
@@ -103,6 +119,9 @@ pub struct SceneFile {
     pub physics: PhysicsSection,
     pub scheme: SchemeSection,
     pub integrator: IntegratorSection,
+    /// `[[bodies]]`: rigid bodies (sph only).
+    #[serde(default)]
+    pub bodies: Vec<BodySection>,
 }
 
 /// `[domain]`.
@@ -112,6 +131,8 @@ pub struct DomainSection {
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
     pub boundary: BoundarySpec,
+    /// sph: the box holding the fluid particles (default: the whole domain).
+    pub fluid_box: Option<BoxSection>,
 }
 
 /// One boundary name for every axis, or one per axis.
@@ -345,4 +366,30 @@ pub struct IntegratorSection {
     pub atol: Option<f64>,
     #[serde(default)]
     pub output_times: Vec<f64>,
+}
+
+/// `fluid_box = { lo, hi }`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSection {
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+}
+
+/// One `[[bodies]]` table: a rigid body of the sph scheme (checked by `scene::bodies`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BodySection {
+    pub name: Option<String>,
+    pub shape: String,
+    pub center: Vec<f64>,
+    pub size: Vec<f64>,
+    /// free (default) | prescribed.
+    pub motion: Option<String>,
+    pub mass: Option<f64>,
+    pub inertia: Option<f64>,
+    pub velocity: Option<Vec<f64>>,
+    pub angular_velocity: Option<f64>,
+    #[serde(default)]
+    pub fixed: Vec<String>,
 }

@@ -2,6 +2,7 @@
 //! documented key by key in [`format`](mod@format)). [`Scene::load`] reads, overrides and validates a scene;
 //! [`Scene::build`] assembles the scheme and its initial state from the declared effects alone.
 
+pub mod bodies;
 pub mod errors;
 pub mod format;
 pub mod initial;
@@ -118,6 +119,10 @@ pub struct Scene {
     pub method: Method,
     pub control: StepControl,
     pub output_times: Vec<f64>,
+    /// `[[bodies]]` (sph rigid bodies; empty without).
+    pub bodies: Vec<bodies::BodySpec>,
+    /// `domain.fluid_box` (sph): (lo, hi) of the region holding fluid particles.
+    pub fluid_box: Option<bodies::FluidBox>,
 }
 
 /// A validation failure in `path` (the message names the key).
@@ -208,6 +213,7 @@ impl Scene {
         let physics = parse_physics(path, &file, d)?;
         let scheme = parse_scheme(path, &file)?;
         let (method, control) = parse_integrator(path, &file)?;
+        let (bodies, fluid_box) = bodies::parse_bodies(path, &file, d)?;
         let output_times = file.integrator.output_times.clone();
         if let Some(t) = output_times
             .iter()
@@ -238,13 +244,15 @@ impl Scene {
             method,
             control,
             output_times,
+            bodies,
+            fluid_box,
         };
         scene.check_scheme_supports_effects()?;
         Ok(scene)
     }
 
     /// The effects the scene declares, by name: `inviscid_flux` (always), `eos = <name>`,
-    /// and `viscosity` / `gravity` when present.
+    /// and `viscosity` / `gravity` / `bodies` when present.
     pub fn declared_effects(&self) -> Vec<String> {
         let mut effects = vec![
             "inviscid_flux".to_string(),
@@ -258,6 +266,9 @@ impl Scene {
         }
         if self.knudsen.is_some() {
             effects.push("knudsen".to_string());
+        }
+        if !self.bodies.is_empty() {
+            effects.push("bodies".to_string());
         }
         effects
     }
@@ -283,6 +294,7 @@ impl Scene {
                 "eos = tait",
                 "viscosity",
                 "gravity",
+                "bodies",
             ],
             "fvpm" => &["inviscid_flux", "eos = ideal_gas"],
             _ => &[],

@@ -29,6 +29,7 @@
 //! | physical viscosity (Morris et al. 1997) | `viscosity.rs` |
 //! | gravity | `gravity.rs` |
 //! | walls: Adami boundary particles | `walls.rs` |
+//! | rigid bodies moved by the fluid (FSI) | `bodies/` |
 //! | the two passes of F | `rhs.rs` |
 //! | stable step | `timestep.rs` |
 //! | Jacobian sparsity | `sparsity.rs` |
@@ -63,6 +64,7 @@
 //! 2012; `walls.rs`); a fluid particle found beyond a wall stops the run with an error.
 
 mod artificial_viscosity;
+pub mod bodies;
 mod config;
 mod density;
 mod eos;

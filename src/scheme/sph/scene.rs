@@ -30,7 +30,7 @@ pub const BUFFER_SUPPORTS: f64 = 3.0;
 /// Default η of h = η (m/ρ)^{1/d}.
 pub const DEFAULT_ETA: f64 = 1.2;
 
-fn error(message: impl std::fmt::Display) -> SceneError {
+pub(super) fn error(message: impl std::fmt::Display) -> SceneError {
     SceneError::Scheme(format!("scheme 'sph': {message}"))
 }
 
@@ -44,6 +44,9 @@ pub fn build_from_scene(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), Sc
 }
 
 fn build_in<const D: usize>(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), SceneError> {
+    if !scene.bodies.is_empty() {
+        return super::bodies::scene::build_in::<D>(scene);
+    }
     let scheme = build_scheme::<D>(scene)?;
     let x = scheme.initial_state();
     Ok((Box::new(scheme), x))
@@ -53,6 +56,21 @@ fn build_in<const D: usize>(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>)
 /// read SPH-specific state such as [`SphScheme::effect_evaluations`]); its initial state is
 /// [`SphScheme::initial_state`].
 pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, SceneError> {
+    if !scene.bodies.is_empty() {
+        return Err(error(
+            "the scene has [[bodies]]: build it with sph::bodies::build_coupled",
+        ));
+    }
+    let (config, particles) = config_and_particles::<D>(scene)?;
+    let particles = super::bodies::scene::keep_fluid_box(scene, particles);
+    SphScheme::new(config, particles).map_err(error)
+}
+
+/// The checked configuration and the particle set of a `D`-dimensional scene (without the
+/// effects of `[[bodies]]` and `domain.fluid_box`, which `bodies/scene.rs` applies).
+pub(super) fn config_and_particles<const D: usize>(
+    scene: &Scene,
+) -> Result<(SphConfig<D>, ParticleSet<D>), SceneError> {
     let options = &scene.scheme_options;
     let shape = || error(format!("the scene is not {D}-dimensional"));
     let lo: [f64; D] = scene.lo.clone().try_into().map_err(|_| shape())?;
@@ -219,5 +237,5 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
         .with_viscosity(scene.physics.viscosity)
         .with_gravity(gravity);
     config.validate().map_err(error)?;
-    SphScheme::new(config, particles).map_err(error)
+    Ok((config, particles))
 }

@@ -1,0 +1,174 @@
+//! The two-way coupling of fluid and bodies through the bodies' boundary particles.
+//!
+//! **Fluid → boundary particles.** A boundary particle w of a body takes the Adami et al. (2012,
+//! eq. 27) wall state extrapolated from the fluid in the body's accelerating frame:
+//!
+//! ```text
+//!     P_w = ( Σ_f P_f W_wf + (g − a_w) · Σ_f ρ_f (x_w − x_f) W_wf ) / Σ_f W_wf ,
+//! ```
+//!
+//! with a_w the rigid acceleration of w (`rigid.rs`); ρ_w from the inverted barotropic law, or
+//! the Shepard average for the ideal gas, as for the fixed walls of `walls.rs`. Its velocity is
+//! the rigid velocity, so the fluid sees a moving no-penetration wall through the pressure term
+//! of seed eq. 2.5, the artificial viscosity (2.12), the continuity rate (2.7) and the Morris
+//! viscous term.
+//!
+//! **Boundary particles → body.** The body receives exactly the negative of every pair force it
+//! exerts on the fluid: with the pair (i, w) evaluated by the same functions as the fluid's sum
+//! (`rhs.rs`),
+//!
+//! ```text
+//!     F_b = Σ_{w ∈ b} Σ_{i fluid} m_i m_w (P_i/ρ_i² + P_w/ρ_w² + Π_iw) ∇W_iw  [− m_i m_w K_iw v_iw],
+//!     τ_b = Σ_{w ∈ b} (x_w − c_b) × F_iw ,
+//! ```
+//!
+//! so that fluid + bodies conserve momentum to round-off (the sums run in another order).
+//!
+//! **The implicit a_w.** For a free body a_w depends on F_b, which depends on P_w. F must be a
+//! pure function of the state, so the wall state is evaluated [`FREE_BODY_PASSES`] times within
+//! one right-hand side: first with the body's acceleration without fluid force (gravity and
+//! centripetal terms only), then with the acceleration of the previous pass. The fluid and the
+//! body see the wall state of the last pass, so action equals reaction exactly.
+//!
+//! Thermal energy keeps the symmetric form of seed eq. 2.8 for fluid–body pairs (half of the
+//! pair's work goes to the boundary particle, which stores none), so total energy of fluid +
+//! bodies is conserved only up to the O(h) wall error, like at the fixed walls of `walls.rs`.
+
+use super::super::momentum::{add_pressure_force, pressure_over_rho_squared};
+use super::super::rhs::{Properties, View};
+use super::super::viscosity::{add_viscous_force, morris_factor};
+use super::rigid::{torque, Dofs, RigidBody};
+use crate::euler::dot;
+use crate::kernel::Kernel;
+
+/// Evaluations of the wall state of a free body per right-hand side (see the module
+/// documentation): 2 is one fixed-point update of a_w.
+pub const FREE_BODY_PASSES: usize = 2;
+
+/// Force and torque of the fluid on one body, and the body's resulting acceleration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyLoad<const D: usize> {
+    pub force: [f64; D],
+    pub torque: f64,
+    pub acceleration: Dofs<D>,
+}
+
+impl<const D: usize> Default for BodyLoad<D> {
+    fn default() -> Self {
+        Self {
+            force: [0.0; D],
+            torque: 0.0,
+            acceleration: Dofs::default(),
+        }
+    }
+}
+
+impl<const D: usize> View<'_, D> {
+    /// The Adami state of boundary particle w, accelerating with `a_w`, from the fluid
+    /// properties `props[..moving]`; `own` without fluid neighbours.
+    pub fn moving_wall_properties(
+        &self,
+        x: &[f64],
+        props: &[Properties],
+        w: usize,
+        a_w: &[f64; D],
+        own: Properties,
+    ) -> Properties {
+        let kernel = &self.config.kernel;
+        let positions = x[..self.layout.velocities()].as_chunks::<D>().0;
+        let h = self.h[w];
+        let reach2 = (kernel.support() * h).powi(2);
+        let g = self.config.gravity.unwrap_or([0.0; D]);
+        let effective: [f64; D] = std::array::from_fn(|k| g[k] - a_w[k]);
+        let (mut weight, mut pressure, mut hydrostatic, mut rho, mut sound) =
+            (0.0, 0.0, 0.0, 0.0, 0.0);
+        for &f in self.neighbors.neighbors_of(w) {
+            let f = f as usize;
+            if f >= self.moving {
+                continue;
+            }
+            let dx = self.domain.displacement(&positions[w], &positions[f]);
+            let r2 = dot(&dx, &dx);
+            if r2 >= reach2 {
+                continue;
+            }
+            let wf = kernel.value::<D>(r2.sqrt(), h);
+            let p_f = &props[f];
+            weight += wf;
+            pressure += p_f.pressure * wf;
+            rho += p_f.rho * wf;
+            sound += p_f.sound_speed * wf;
+            hydrostatic += p_f.rho * dot(&effective, &dx) * wf;
+        }
+        if weight <= 0.0 {
+            return own;
+        }
+        let pressure = (pressure + hydrostatic) / weight;
+        let rho = self
+            .config
+            .eos
+            .density_at_pressure(pressure)
+            .unwrap_or(rho / weight)
+            .max(self.config.positivity_floor);
+        Properties {
+            rho,
+            pressure,
+            sound_speed: sound / weight,
+            pressure_over_rho2: pressure_over_rho_squared(pressure, rho),
+        }
+    }
+
+    /// The force and torque (about `centre`) of the fluid on the boundary particles `body`,
+    /// the exact negative of their pair terms in the fluid's rates (module documentation).
+    pub fn load_on(
+        &self,
+        x: &[f64],
+        props: &[Properties],
+        body: &RigidBody<D>,
+        centre: &[f64; D],
+    ) -> ([f64; D], f64) {
+        let positions = x[..self.layout.velocities()].as_chunks::<D>().0;
+        let av = self.config.artificial_viscosity.as_ref();
+        let m = self.mass;
+        let mut force = [0.0; D];
+        let mut torque_z = 0.0;
+        for w in body.particles.clone() {
+            let p_w = &props[w];
+            let arm = self.domain.displacement(&positions[w], centre);
+            let mut on_particle = [0.0; D];
+            for &i in self.neighbors.neighbors_of(w) {
+                let i = i as usize;
+                if i >= self.moving {
+                    continue;
+                }
+                let Some(pair) = self.pair(x, i, w) else {
+                    continue;
+                };
+                let p_i = &props[i];
+                let mut factor = p_i.pressure_over_rho2 + p_w.pressure_over_rho2;
+                if let Some(av) = av {
+                    factor += av.pi(
+                        &pair,
+                        0.5 * (p_i.sound_speed + p_w.sound_speed),
+                        0.5 * (p_i.rho + p_w.rho),
+                    );
+                }
+                // The acceleration of fluid particle i due to w, exactly as `View::rates` adds it.
+                let mut a_i = [0.0; D];
+                add_pressure_force(&mut a_i, m, factor, &pair);
+                if let Some(nu) = self.config.viscosity {
+                    let k = morris_factor(nu, p_i.rho, p_w.rho, &pair);
+                    add_viscous_force(&mut a_i, m, k, &pair);
+                }
+                for (f, a) in on_particle.iter_mut().zip(&a_i) {
+                    *f -= m * a;
+                }
+            }
+            for (f, g) in force.iter_mut().zip(&on_particle) {
+                *f += g;
+            }
+            torque_z += torque(&arm, &on_particle);
+        }
+        (force, torque_z)
+    }
+}

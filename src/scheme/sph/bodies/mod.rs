@@ -1,0 +1,239 @@
+//! The `bodies` effect: rigid bodies moved by the SPH fluid, advanced in the same ODE system
+//! dX/dt = F(X) (seed eq. 2.9) as the particles, so that every integrator — explicit or
+//! diffsol implicit — advances fluid and bodies together.
+//!
+//! [`SphWithBodies`] wraps an [`SphScheme`] whose particle set holds, after the fluid and the
+//! fixed walls/buffers, the *boundary particles* of each body (frozen particles of the SPH
+//! layout). Its state is the SPH state with the body unknowns inserted next to the particle
+//! positions and velocities:
+//!
+//! ```text
+//!     X = [ particle positions (n·D) | body drift (B·q) | particle velocities (n·D) |
+//!           body velocities (B·q) | ρ (continuity) | u (ideal gas) ]
+//! ```
+//!
+//! with q = D + R unknowns per body (`rigid.rs`: centre and angle, velocity and angular
+//! velocity), so that leapfrog's drift block (positions, then body centres and angles) is
+//! moved by its velocity block (velocities, then body velocities and angular velocities).
+//!
+//! Every evaluation of F copies X into the SPH layout with the boundary particles placed
+//! rigidly from the body unknowns (the boundary-particle slots of X are not used and have zero
+//! derivative), evaluates the SPH passes with the moving-wall state of `coupling.rs` for the
+//! boundary particles, and appends the bodies' equations of motion
+//!
+//! ```text
+//!     dc/dt = V,   dθ/dt = ω,   M dV/dt = F_b + M g,   I dω/dt = τ_b     (free bodies)
+//!     dV/dt = 0,   dω/dt = 0                                            (prescribed)
+//! ```
+//!
+//! with F_b, τ_b the exact negative of the pair forces the body exerts on the fluid
+//! (`coupling.rs`), so total momentum of fluid + free bodies is conserved to round-off when
+//! nothing else (walls, gravity) acts. Locked degrees of freedom keep their initial velocity.
+//!
+//! Limits: bodies interact with the fluid only (not with walls or each other: a body that
+//! leaves the domain stops the run); boxes only; rotation in 2D only (3D bodies translate);
+//! a fluid particle found deeper inside a body than its first boundary-particle layer stops
+//! the run with an error naming it, as at the fixed walls.
+//!
+//! | concept | file |
+//! | --- | --- |
+//! | one body: unknowns, kinematics | `rigid.rs` |
+//! | moving-wall state, forces on the body | `coupling.rs` |
+//! | the coupled system (F, partition, sparsity, checks) | `system.rs` |
+//! | scene assembly (`[[bodies]]`, `domain.fluid_box`) | `scene.rs` |
+
+mod coupling;
+mod rigid;
+pub mod scene;
+mod system;
+
+pub use coupling::{BodyLoad, FREE_BODY_PASSES};
+pub use rigid::{rotations, Dofs, Motion, RigidBody};
+pub use scene::build_coupled;
+
+use super::SphScheme;
+
+/// SPH fluid and rigid bodies as one semi-discrete system (see the module documentation).
+#[derive(Clone, Debug)]
+pub struct SphWithBodies<const D: usize> {
+    sph: SphScheme<D>,
+    bodies: Vec<RigidBody<D>>,
+    /// The SPH-layout state of the current evaluation (boundary particles placed).
+    placed: Vec<f64>,
+    /// Its derivative in the SPH layout.
+    placed_rate: Vec<f64>,
+    /// Load of each body at the last evaluation of F.
+    loads: Vec<BodyLoad<D>>,
+    initial: Vec<f64>,
+    evaluations: u64,
+}
+
+/// The state of one body read from X.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState<const D: usize> {
+    pub position: Dofs<D>,
+    pub velocity: Dofs<D>,
+}
+
+impl<const D: usize> SphWithBodies<D> {
+    /// Couples `bodies` to `sph`, whose particle set holds their boundary particles at the
+    /// indices each body names, with the initial body states `states`.
+    pub fn new(
+        sph: SphScheme<D>,
+        bodies: Vec<RigidBody<D>>,
+        states: &[BodyState<D>],
+    ) -> Result<Self, super::SphError> {
+        if states.len() != bodies.len() {
+            return Err(super::SphError::InconsistentParticleSet(format!(
+                "{} bodies, {} initial states",
+                bodies.len(),
+                states.len()
+            )));
+        }
+        let n = sph.layout.particles;
+        for b in &bodies {
+            if b.particles.start < sph.moving
+                || b.particles.end > n
+                || b.particles.len() != b.offsets.len()
+                || b.particles.is_empty()
+            {
+                return Err(super::SphError::InconsistentParticleSet(format!(
+                    "body '{}' names boundary particles {:?} ({} offsets) of {n} particles, \
+                     {} moving",
+                    b.name,
+                    b.particles,
+                    b.offsets.len(),
+                    sph.moving
+                )));
+            }
+        }
+        let s = sph.initial_state();
+        let mut system = Self {
+            placed: vec![0.0; s.len()],
+            placed_rate: vec![0.0; s.len()],
+            loads: vec![BodyLoad::default(); bodies.len()],
+            bodies,
+            initial: Vec::new(),
+            evaluations: 0,
+            sph,
+        };
+        let mut x = vec![0.0; s.len() + 2 * system.body_unknowns()];
+        system.scatter(&s, &mut x);
+        for (b, state) in states.iter().enumerate() {
+            let (drift, velocity) = system.body_offsets(b);
+            state.position.write(&mut x[drift..]);
+            state.velocity.write(&mut x[velocity..]);
+        }
+        // The boundary-particle slots of X are not used: zero velocity, zero derivative.
+        let v = system.velocity_offset();
+        for body in &system.bodies {
+            x[v + body.particles.start * D..v + body.particles.end * D].fill(0.0);
+        }
+        system.initial = x;
+        Ok(system)
+    }
+
+    pub fn sph(&self) -> &SphScheme<D> {
+        &self.sph
+    }
+
+    pub fn bodies(&self) -> &[RigidBody<D>] {
+        &self.bodies
+    }
+
+    /// The state at t = 0.
+    pub fn initial_state(&self) -> Vec<f64> {
+        self.initial.clone()
+    }
+
+    /// Body unknowns in each of the drift and velocity blocks (B·q).
+    pub fn body_unknowns(&self) -> usize {
+        self.bodies.len() * RigidBody::<D>::DOFS
+    }
+
+    fn particle_block(&self) -> usize {
+        self.sph.layout.velocities()
+    }
+
+    /// Offset of the particle velocities in X.
+    fn velocity_offset(&self) -> usize {
+        self.particle_block() + self.body_unknowns()
+    }
+
+    /// Offsets in X of body b's drift and velocity unknowns.
+    pub fn body_offsets(&self, b: usize) -> (usize, usize) {
+        let q = RigidBody::<D>::DOFS;
+        let nd = self.particle_block();
+        (nd + b * q, 2 * nd + self.body_unknowns() + b * q)
+    }
+
+    /// The state of body b in X.
+    pub fn body_state(&self, x: &[f64], b: usize) -> BodyState<D> {
+        let (drift, velocity) = self.body_offsets(b);
+        BodyState {
+            position: Dofs::read(&x[drift..]),
+            velocity: Dofs::read(&x[velocity..]),
+        }
+    }
+
+    /// Force, torque and acceleration of each body at the last evaluation of F.
+    pub fn loads(&self) -> &[BodyLoad<D>] {
+        &self.loads
+    }
+
+    /// The index in X of SPH-layout index `s`.
+    fn x_index(&self, s: usize) -> usize {
+        let nd = self.particle_block();
+        let bq = self.body_unknowns();
+        if s < nd {
+            s
+        } else if s < 2 * nd {
+            s + bq
+        } else {
+            s + 2 * bq
+        }
+    }
+
+    /// SPH layout → X (body unknowns untouched).
+    fn scatter(&self, s: &[f64], x: &mut [f64]) {
+        let nd = self.particle_block();
+        let bq = self.body_unknowns();
+        x[..nd].copy_from_slice(&s[..nd]);
+        x[nd + bq..2 * nd + bq].copy_from_slice(&s[nd..2 * nd]);
+        x[2 * nd + 2 * bq..].copy_from_slice(&s[2 * nd..]);
+    }
+
+    /// X → SPH layout `s`, with every body's boundary particles placed rigidly.
+    fn gather(&self, x: &[f64], s: &mut [f64]) {
+        let nd = self.particle_block();
+        let bq = self.body_unknowns();
+        s[..nd].copy_from_slice(&x[..nd]);
+        s[nd..2 * nd].copy_from_slice(&x[nd + bq..2 * nd + bq]);
+        s[2 * nd..].copy_from_slice(&x[2 * nd + 2 * bq..]);
+        for (b, body) in self.bodies.iter().enumerate() {
+            let state = self.body_state(x, b);
+            for (k, w) in body.particles.clone().enumerate() {
+                let (position, velocity, _) = body.place(k, &state.position, &state.velocity);
+                s[w * D..(w + 1) * D].copy_from_slice(&position);
+                s[nd + w * D..nd + (w + 1) * D].copy_from_slice(&velocity);
+            }
+        }
+    }
+
+    /// How deep the deepest fluid particle lies inside body b (negative: none inside the
+    /// box), at state x.
+    pub fn deepest_fluid_particle(&self, x: &[f64], b: usize) -> (f64, usize) {
+        let body = &self.bodies[b];
+        let state = self.body_state(x, b);
+        let positions = x[..self.particle_block()].as_chunks::<D>().0;
+        let mut deepest = (f64::NEG_INFINITY, 0);
+        for (i, p) in positions.iter().enumerate().take(self.sph.moving) {
+            let dx = self.sph.domain.displacement(p, &state.position.linear);
+            let depth = body.depth(state.position.angular, &dx);
+            if depth > deepest.0 {
+                deepest = (depth, i);
+            }
+        }
+        deepest
+    }
+}

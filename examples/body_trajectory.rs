@@ -19,10 +19,13 @@ use pmol::scene::Scene;
 use pmol::scheme::sph::bodies::build_coupled;
 use pmol_integrators::{run, Observer, RunConfig};
 
-/// Per output: t and, per body, (centre, angle, velocity, angular velocity).
+/// One body at one time: centre, angle, velocity, angular velocity.
+type Sample<const D: usize> = ([f64; D], f64, [f64; D], f64);
+
+/// Per output: t and one sample per body.
 struct Recorder<const D: usize> {
     offsets: Vec<(usize, usize)>,
-    rows: Vec<(f64, Vec<([f64; D], f64, [f64; D], f64)>)>,
+    rows: Vec<(f64, Vec<Sample<D>>)>,
 }
 
 impl<const D: usize> Observer for Recorder<D> {
@@ -56,7 +59,14 @@ fn exact_for(scene: &Scene) -> Option<FreePiston> {
         return None;
     };
     let w = scene.initial.primitive::<1>(&[0.5]);
-    FreePiston::new(scene.initial.gamma(), w.rho, w.p, mass, scene.bodies[0].center[0]).ok()
+    FreePiston::new(
+        scene.initial.gamma(),
+        w.rho,
+        w.p,
+        mass,
+        scene.bodies[0].center[0],
+    )
+    .ok()
 }
 
 fn trajectory<const D: usize>(scene: &Scene, samples: usize, out: &Path) -> Result<(), String> {
@@ -138,11 +148,8 @@ fn trajectory<const D: usize>(scene: &Scene, samples: usize, out: &Path) -> Resu
 
 fn register_font() {
     // Registration fails only for unparsable font bytes, which the crate does not ship.
-    let _ = plotters::style::register_font(
-        "sans-serif",
-        FontStyle::Normal,
-        dejavu::sans::regular(),
-    );
+    let _ =
+        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
 }
 
 fn draw<DB: DrawingBackend>(

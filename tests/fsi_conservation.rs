@@ -114,7 +114,12 @@ fn check_conservation<const D: usize>(text: &str, method: Method) -> (f64, f64, 
     let moved = (0..D)
         .map(|k| (body.position.linear[k] - scene.bodies[0].center[k]).abs())
         .fold(0.0, f64::max);
-    (drift, p0[0], moved, monitor.deepest / system.bodies()[0].gap)
+    (
+        drift,
+        p0[0],
+        moved,
+        monitor.deepest / system.bodies()[0].gap,
+    )
 }
 
 #[test]

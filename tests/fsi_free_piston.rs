@@ -8,7 +8,7 @@ use std::path::Path;
 use pmol::exact::piston::FreePiston;
 use pmol::scene::Scene;
 use pmol::scheme::sph::bodies::build_coupled;
-use pmol_integrators::{run, Observer, RunConfig, StepControl};
+use pmol_integrators::{run, Observer, RunConfig};
 
 /// Records the piston position at every output.
 struct Trajectory {

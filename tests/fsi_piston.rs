@@ -94,10 +94,18 @@ fn piston_shock_matches_rankine_hugoniot_and_l1_converges() {
     let t = 0.5;
     let mut l1s = Vec::new();
     for (resolution, l1_pin, shock_pin) in PINNED {
-        let (system, x) = run_piston(resolution, t, Method::Rk4, StepControl::Cfl { courant: 0.3 });
+        let (system, x) = run_piston(
+            resolution,
+            t,
+            Method::Rk4,
+            StepControl::Cfl { courant: 0.3 },
+        );
         let (l1, shock) = errors(&system, &x, t);
         println!("resolution {resolution}: L1(rho) = {l1:.4e}, shock position error = {shock:.4e}");
-        assert!((l1 - l1_pin).abs() < 1e-3 * l1_pin, "L1 {l1:e} vs pin {l1_pin:e}");
+        assert!(
+            (l1 - l1_pin).abs() < 1e-3 * l1_pin,
+            "L1 {l1:e} vs pin {l1_pin:e}"
+        );
         assert!(
             (shock - shock_pin).abs() < 1e-3 * shock_pin,
             "shock {shock:e} vs pin {shock_pin:e}"
@@ -146,11 +154,14 @@ fn distance(a: &[f64], b: &[f64], count: usize) -> f64 {
 fn integrators_agree_on_the_piston_as_dt_decreases() {
     let (resolution, t) = (50, 0.2);
     let fixed_h = ["scheme.smoothing_length={ fixed = 0.024 }"];
-    let run_piston = |resolution, t, method, control| {
-        run_piston_with(resolution, t, method, control, &fixed_h)
-    };
-    let (reference_system, reference) =
-        run_piston(resolution, t, Method::Rk4, StepControl::Fixed { dt: 1.25e-4 });
+    let run_piston =
+        |resolution, t, method, control| run_piston_with(resolution, t, method, control, &fixed_h);
+    let (reference_system, reference) = run_piston(
+        resolution,
+        t,
+        Method::Rk4,
+        StepControl::Fixed { dt: 1.25e-4 },
+    );
     let count = reference_system.sph().layout().velocities() + reference_system.body_unknowns();
     for (method, expected_order) in [
         (Method::ModifiedEuler, 2.0),
@@ -170,7 +181,10 @@ fn integrators_agree_on_the_piston_as_dt_decreases() {
             .collect();
         let order = (errors[0] / errors[1]).log2();
         println!("{method:?}: position differences {errors:?}, observed order {order:.2}");
-        assert!((order - expected_order).abs() < 0.3, "{method:?}: order {order}");
+        assert!(
+            (order - expected_order).abs() < 0.3,
+            "{method:?}: order {order}"
+        );
     }
     let (_, bdf) = run_piston(
         resolution,

@@ -56,14 +56,42 @@ fn valid_bodies_are_read_and_build() {
 #[test]
 fn invalid_bodies_are_refused_by_name() {
     let cases = [
-        ("mass = 1.0", "mass = -2.0", "bodies[0] ('body0'): mass = -2 must be a positive number"),
-        ("mass = 1.0", "mass = 1.0\ncolour = 3", "unknown field `colour`"),
-        ("center = [0.5]", "center = [0.97]", "lies outside the domain"),
-        ("shape = \"box\"", "shape = \"sphere\"", "shape: unknown 'sphere'"),
+        (
+            "mass = 1.0",
+            "mass = -2.0",
+            "bodies[0] ('body0'): mass = -2 must be a positive number",
+        ),
+        (
+            "mass = 1.0",
+            "mass = 1.0\ncolour = 3",
+            "unknown field `colour`",
+        ),
+        (
+            "center = [0.5]",
+            "center = [0.97]",
+            "lies outside the domain",
+        ),
+        (
+            "shape = \"box\"",
+            "shape = \"sphere\"",
+            "shape: unknown 'sphere'",
+        ),
         ("mass = 1.0", "", "a free body needs a mass"),
-        ("mass = 1.0", "mass = 1.0\nfixed = [\"angle\"]", "unknown degree of freedom 'angle'"),
-        ("mass = 1.0", "mass = 1.0\ninertia = 0.1", "need dimension = 2"),
-        ("mass = 1.0", "mass = 1.0\nmotion = \"wobbly\"", "motion: unknown 'wobbly'"),
+        (
+            "mass = 1.0",
+            "mass = 1.0\nfixed = [\"angle\"]",
+            "unknown degree of freedom 'angle'",
+        ),
+        (
+            "mass = 1.0",
+            "mass = 1.0\ninertia = 0.1",
+            "need dimension = 2",
+        ),
+        (
+            "mass = 1.0",
+            "mass = 1.0\nmotion = \"wobbly\"",
+            "motion: unknown 'wobbly'",
+        ),
         ("size = [0.1]", "size = [0.0]", "size[0] = 0 must be > 0"),
     ];
     for (from, to, expected) in cases {
@@ -79,9 +107,13 @@ fn bodies_and_fluid_box_with_another_scheme_are_refused() {
         error_of(&fv),
         "scheme 'fv' does not support the effect 'bodies'"
     );
-    let fv_box = fv
-        .replace("boundary = \"wall\"", "boundary = \"wall\"\nfluid_box = { lo = [0.0], hi = [0.5] }");
-    assert!(error_of(&fv_box).contains("domain.fluid_box is read by scheme sph only, not by scheme fv"));
+    let fv_box = fv.replace(
+        "boundary = \"wall\"",
+        "boundary = \"wall\"\nfluid_box = { lo = [0.0], hi = [0.5] }",
+    );
+    assert!(
+        error_of(&fv_box).contains("domain.fluid_box is read by scheme sph only, not by scheme fv")
+    );
     let outside = BASE.replace(
         "boundary = \"wall\"",
         "boundary = \"wall\"\nfluid_box = { lo = [0.0], hi = [1.5] }",

@@ -62,9 +62,7 @@ pub fn parse_bodies(
                     format!("domain.fluid_box: lo and hi need {d} numbers each"),
                 ));
             }
-            if let Some(k) =
-                (0..d).find(|&k| !(b.lo[k] < b.hi[k] && inside(b.lo[k], b.hi[k], k)))
-            {
+            if let Some(k) = (0..d).find(|&k| !(b.lo[k] < b.hi[k] && inside(b.lo[k], b.hi[k], k))) {
                 return Err(invalid(
                     path,
                     format!(

@@ -18,9 +18,7 @@ use crate::scene::{InitialCondition, Scene, SceneError};
 use crate::scheme::Scheme;
 
 /// The coupled scheme of a scene with `[[bodies]]`, boxed, and its initial state.
-pub fn build_in<const D: usize>(
-    scene: &Scene,
-) -> Result<(Box<dyn Scheme>, Vec<f64>), SceneError> {
+pub fn build_in<const D: usize>(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), SceneError> {
     let system = build_coupled::<D>(scene)?;
     let x = system.initial_state();
     Ok((Box::new(system), x))

@@ -195,9 +195,9 @@ impl<const D: usize> SemiDiscreteSystem for SphWithBodies<D> {
         for (b, body) in self.bodies.iter().enumerate() {
             let state = self.body_state(x, b);
             let c = &state.position.linear;
-            if let Some(axis) = (0..D).find(|&k| {
-                !config.periodic[k] && !(config.lo[k] <= c[k] && c[k] <= config.hi[k])
-            }) {
+            if let Some(axis) = (0..D)
+                .find(|&k| !(config.periodic[k] || (config.lo[k] <= c[k] && c[k] <= config.hi[k])))
+            {
                 return Err(SystemError(format!(
                     "body '{}' left the domain on axis {axis} (centre {c:?}) at t = {t:.6e}",
                     body.name

@@ -124,7 +124,10 @@ impl<const D: usize> SemiDiscreteSystem for SphWithBodies<D> {
     /// The SPH pattern mapped into X, plus: every unknown of a body couples to its own
     /// unknowns and to every unknown of each fluid particle listed as a neighbour of one of its
     /// boundary particles (the list's skin is the margin), and those fluid unknowns to the
-    /// body's.
+    /// body's. Dependences through two hops (fluid → boundary-particle state → fluid, and
+    /// through a free body's acceleration) are not in the pattern, as for the fixed walls of
+    /// the SPH pattern: the coloured finite-difference Jacobian is then approximate (Newton
+    /// converges more slowly), the residual stays exact.
     fn sparsity(&self) -> Option<SparsityPattern> {
         let base = self.sph.sparsity_pattern().ok()?;
         let layout = self.sph.layout;

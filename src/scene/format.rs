@@ -100,6 +100,19 @@
 //! # rtol = 1e-6                    # adaptive methods (tsit45, bdf, tr_bdf2, esdirk34): rtol,
 //! # atol = 1e-8                    #   and atol (default: atol = rtol)
 //! output_times = [0.05, 0.1]       # optional: snapshot times in (0, t_end)
+//!
+//! [[bodies]]                       # optional, sph only: rigid bodies (src/scheme/sph/bodies/),
+//!                                  # one table per body; their state is part of the ODE state
+//! name = "piston"                  # optional label (default body<k>)
+//! shape = "box"                    # box: an interval in 1D, an axis-aligned rectangle/cuboid
+//! center = [0.05]                  # centre, `dimension` numbers; the body lies inside the domain
+//! size = [0.1]                     # full edge lengths (> 0); put the faces on lattice cell faces
+//! motion = "free"                  # free (moved by the fluid) | prescribed (constant velocity)
+//! mass = 1.0                       # free: > 0 (per unit area in 1D, per unit depth in 2D)
+//! # inertia = 0.1                  # 2D free: moment of inertia (> 0; default M (w² + h²)/12)
+//! # velocity = [0.5]               # initial (free) or imposed (prescribed) velocity (default 0)
+//! # angular_velocity = 0.0         # 2D: initial or imposed angular velocity (default 0)
+//! # fixed = ["y", "angle"]         # free: locked degrees of freedom among x, y, z, angle
 //! ```
 
 use serde::Deserialize;
@@ -119,6 +132,9 @@ pub struct SceneFile {
     pub physics: PhysicsSection,
     pub scheme: SchemeSection,
     pub integrator: IntegratorSection,
+    /// `[[bodies]]`: rigid bodies (sph only).
+    #[serde(default)]
+    pub bodies: Vec<BodySection>,
 }
 
 /// `[domain]`.
@@ -397,4 +413,22 @@ pub struct IntegratorSection {
     pub atol: Option<f64>,
     #[serde(default)]
     pub output_times: Vec<f64>,
+}
+
+/// One `[[bodies]]` table: a rigid body of the sph scheme (checked by `scene::bodies`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BodySection {
+    pub name: Option<String>,
+    pub shape: String,
+    pub center: Vec<f64>,
+    pub size: Vec<f64>,
+    /// free (default) | prescribed.
+    pub motion: Option<String>,
+    pub mass: Option<f64>,
+    pub inertia: Option<f64>,
+    pub velocity: Option<Vec<f64>>,
+    pub angular_velocity: Option<f64>,
+    #[serde(default)]
+    pub fixed: Vec<String>,
 }

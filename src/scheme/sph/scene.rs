@@ -40,7 +40,7 @@ pub const BUFFER_SUPPORTS: f64 = 3.0;
 /// Default η of h = η (m/ρ)^{1/d}.
 pub const DEFAULT_ETA: f64 = 1.2;
 
-fn error(message: impl std::fmt::Display) -> SceneError {
+pub(super) fn error(message: impl std::fmt::Display) -> SceneError {
     SceneError::Scheme(format!("scheme 'sph': {message}"))
 }
 
@@ -54,6 +54,9 @@ pub fn build_from_scene(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), Sc
 }
 
 fn build_in<const D: usize>(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), SceneError> {
+    if !scene.bodies.is_empty() {
+        return super::bodies::scene::build_in::<D>(scene);
+    }
     let scheme = build_scheme::<D>(scene)?;
     let x = scheme.initial_state();
     Ok((Box::new(scheme), x))
@@ -63,6 +66,20 @@ fn build_in<const D: usize>(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>)
 /// read SPH-specific state such as [`SphScheme::effect_evaluations`]); its initial state is
 /// [`SphScheme::initial_state`].
 pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, SceneError> {
+    if !scene.bodies.is_empty() {
+        return Err(error(
+            "the scene has [[bodies]]: build it with sph::bodies::build_coupled",
+        ));
+    }
+    let (config, particles) = config_and_particles::<D>(scene)?;
+    SphScheme::new(config, particles).map_err(error)
+}
+
+/// The checked configuration and the particle set of a `D`-dimensional scene (without the
+/// effects of `[[bodies]]`, which `bodies/scene.rs` applies).
+pub(super) fn config_and_particles<const D: usize>(
+    scene: &Scene,
+) -> Result<(SphConfig<D>, ParticleSet<D>), SceneError> {
     let options = &scene.scheme_options;
     let shape = || error(format!("the scene is not {D}-dimensional"));
     let lo: [f64; D] = scene.lo.clone().try_into().map_err(|_| shape())?;
@@ -299,7 +316,7 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             InitialDensity::Summation
         });
     config.validate().map_err(error)?;
-    SphScheme::new(config, particles).map_err(error)
+    Ok((config, particles))
 }
 
 /// The share of the Sedov blast energy `energy` (of the full line/circle/sphere) that lies in

@@ -32,6 +32,7 @@ fn kpm_rhs_and_projection_do_not_allocate_after_warm_up() {
             resolution: 50,
             particles: 5_000,
             gamma: 1.4,
+            velocity_components: 1,
             equilibrium: Equilibrium::Maxwellian,
             collisions: Collisions::Bgk { knudsen: 1e-3 },
             interpolation,

@@ -97,7 +97,7 @@ fn inconsistent_kpm_scenes_are_refused_by_name() {
             "scheme.kernel applies to interpolation",
         ),
         (&["scheme.equilibrium=\"bgk\""], "unknown equilibrium"),
-        (&["scheme.collisions=\"dsmc\""], "not implemented"),
+        (&["scheme.collisions=\"dsmc\""], "needs physics.knudsen"),
         (&["initial.riemann.gamma=4.0"], "gamma"),
     ];
     for (overrides, message) in cases {

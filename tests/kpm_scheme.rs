@@ -38,6 +38,7 @@ fn config(particles: usize, equilibrium: Equilibrium, collisions: Collisions) ->
         resolution: 100,
         particles,
         gamma: 1.4,
+        velocity_components: 1,
         equilibrium,
         collisions,
         interpolation: Interpolation::Cells,

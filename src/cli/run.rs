@@ -1,6 +1,7 @@
 //! `pmol run SCENE [--set key.path=value ...] [--out DIR] [--force]`: runs a scene and writes
 //! `final.csv`, `final.vtk`, `snapshot_<k>.csv` / `snapshot_<k>.vtk` at the scene's output times
-//! and `summary.json` to DIR (default `out/<name>`).
+//! (and `particles_<k>.csv` / `particles_final.csv` when the scheme dumps particles, kpm's
+//! `scheme.particle_dumps`) and `summary.json` to DIR (default `out/<name>`).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -77,6 +78,9 @@ impl Observer for RunObserver<'_> {
             &self.dir.join(format!("snapshot_{k}.vtk")),
             &vtk::to_string(&fields, &self.title, t),
         )?;
+        if let Some(dump) = self.scheme.particle_dump(x) {
+            write(&self.dir.join(format!("particles_{k}.csv")), &dump)?;
+        }
         self.snapshots += 1;
         Ok(())
     }
@@ -194,6 +198,9 @@ pub fn run(args: &RunArgs) -> Result<String, String> {
         &dir.join("final.vtk"),
         &vtk::to_string(&fields, &observer.title, scene.t_end),
     )?;
+    if let Some(dump) = scheme.particle_dump(&x) {
+        write(&dir.join("particles_final.csv"), &dump)?;
+    }
     write(&summary_path, &to_json(&summary)?)?;
 
     let mut text = format!(

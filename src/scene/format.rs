@@ -51,11 +51,17 @@
 //! p0 = 100.0                       # p = p0 − ρU²/4 (cos4πx + cos4πy); with eos = "tait",
 //! gamma = 1.0                      # c0 = √(γ p0/ρ): Ma = U/c0 (optional γ ≥ 1, default 1)
 //!
+//! [initial.scalar_riemann]         # a scalar law's Riemann problem: kpm with law = "burgers"
+//! x0 = 0.5                         # only (exact: scheme::kpm::burgers::exact_riemann)
+//! left = 1.0                       # value for x < x0 (≥ 0: the particles carry positive
+//! right = 0.0                      #   weights), value for x > x0
+//!
 //! [physics]                        # the effects; an absent one is not simulated at all
 //! eos = "ideal_gas"                # ideal_gas (energy equation) | isentropic | tait
 //! viscosity = { nu = 0.01 }        # optional: Navier–Stokes viscous term, kinematic ν ≥ 0
 //! gravity = [0.0, -9.81]           # optional: constant body force, `dimension` numbers
-//! # knudsen = 1e-3                 # kpm with bgk/dsmc: ε of seed eq. 4.1
+//! # knudsen = 1e-3                 # kpm with bgk/dsmc: ε of seed eq. 4.1 (bgk: relaxation
+//!                                  #   time; dsmc: mean free path at ρ = 1, T = 1)
 //!
 //! [scheme]                         # required
 //! kind = "fv"                      # fv | sph | fvpm | kpm
@@ -76,6 +82,17 @@
 //! # equilibrium = "maxwellian"     # kpm: maxwellian | kaniel | three_delta
 //! # collisions = "projection"      # kpm: projection | bgk | dsmc | none
 //! # interpolation = "kernel"       # kpm: kernel | cells (seed eq. 4.4)
+//! # velocity_components = 3        # kpm: 1 | 2 | 3 velocity components per particle (default
+//!                                  #   1); realises γ ≤ (d + 2)/d: 3, 2, 5/3, the rest of the
+//!                                  #   energy as K = 2/(γ − 1) − d internal degrees of freedom
+//! # molecule = "hard_sphere"       # kpm, dsmc: hard_sphere | vhs (default hard_sphere)
+//! # omega = 0.81                   # kpm, dsmc, vhs: viscosity exponent ω ∈ [0.5, 1] (default
+//!                                  #   0.81, argon); physics.knudsen is the mean free path
+//!                                  #   of the state ρ = 1, T = p/ρ = 1 (scheme::kpm::dsmc)
+//! # law = "burgers"                # kpm: euler | burgers (default euler); burgers needs
+//!                                  #   [initial.scalar_riemann] (scheme::kpm::burgers)
+//! # particle_dumps = true          # kpm: write particles_<k>.csv at the output times and
+//!                                  #   particles_final.csv: x, v_x[, v_y, v_z], weight
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -131,6 +148,16 @@ pub struct InitialSection {
     pub sedov: Option<SedovSection>,
     pub noh: Option<NohSection>,
     pub taylor_green: Option<TaylorGreenSection>,
+    pub scalar_riemann: Option<ScalarRiemannSection>,
+}
+
+/// `[initial.scalar_riemann]`: a Riemann problem of a scalar law (kpm, `law = "burgers"`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScalarRiemannSection {
+    pub x0: f64,
+    pub left: f64,
+    pub right: f64,
 }
 
 /// `[initial.taylor_green]`.
@@ -276,6 +303,16 @@ pub struct SchemeSection {
     pub collisions: Option<String>,
     /// kpm: kernel | cells (how macroscopic fields are interpolated, seed eq. 4.4).
     pub interpolation: Option<String>,
+    /// kpm: velocity components per particle, 1 | 2 | 3 (default 1).
+    pub velocity_components: Option<usize>,
+    /// kpm with dsmc: hard_sphere | vhs (default hard_sphere).
+    pub molecule: Option<String>,
+    /// kpm with dsmc and molecule = vhs: viscosity exponent ω in [0.5, 1] (default 0.81).
+    pub omega: Option<f64>,
+    /// kpm: the conservation law the particles realise, euler | burgers (default euler).
+    pub law: Option<String>,
+    /// kpm: also write particles_<k>.csv / particles_final.csv (x, v…, weight per particle).
+    pub particle_dumps: Option<bool>,
 }
 
 /// `artificial_viscosity = { alpha, beta, epsilon }`.
@@ -330,6 +367,11 @@ impl SchemeSection {
         add(self.equilibrium.is_some(), "equilibrium");
         add(self.collisions.is_some(), "collisions");
         add(self.interpolation.is_some(), "interpolation");
+        add(self.velocity_components.is_some(), "velocity_components");
+        add(self.molecule.is_some(), "molecule");
+        add(self.omega.is_some(), "omega");
+        add(self.law.is_some(), "law");
+        add(self.particle_dumps.is_some(), "particle_dumps");
         keys
     }
 }

@@ -48,6 +48,10 @@ pub enum InitialCondition {
         u0: f64,
         p0: f64,
     },
+    /// A Riemann problem of a scalar conservation law (kpm with `law = "burgers"`): the value
+    /// `left` for x < x0, `right` beyond. No gas: [`primitive`](Self::primitive) gives
+    /// ρ = the value, u = 0, p = 0 and [`gamma`](Self::gamma) is NaN.
+    ScalarRiemann { x0: f64, left: f64, right: f64 },
 }
 
 /// |x| over the first `D` coordinates.
@@ -84,6 +88,7 @@ impl InitialCondition {
             Self::Sedov { .. } => "sedov",
             Self::Noh { .. } => "noh",
             Self::TaylorGreen { .. } => "taylor_green",
+            Self::ScalarRiemann { .. } => "scalar_riemann",
         }
     }
 
@@ -95,6 +100,15 @@ impl InitialCondition {
             | Self::Sedov { gamma, .. }
             | Self::Noh { gamma, .. }
             | Self::TaylorGreen { gamma, .. } => *gamma,
+            Self::ScalarRiemann { .. } => f64::NAN,
+        }
+    }
+
+    /// The value of a scalar initial condition at x (`None` for the gas states).
+    pub fn scalar(&self, x: f64) -> Option<f64> {
+        match self {
+            Self::ScalarRiemann { x0, left, right } => Some(if x < *x0 { *left } else { *right }),
+            _ => None,
         }
     }
 
@@ -154,6 +168,11 @@ impl InitialCondition {
                     p: w.p,
                 }
             }
+            Self::ScalarRiemann { .. } => Primitive {
+                rho: self.scalar(position[0]).unwrap_or(f64::NAN),
+                velocity: [0.0; D],
+                p: 0.0,
+            },
         }
     }
 

@@ -47,6 +47,11 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "equilibrium",
             "collisions",
             "interpolation",
+            "velocity_components",
+            "molecule",
+            "omega",
+            "law",
+            "particle_dumps",
         ],
         _ => &[],
     }
@@ -466,12 +471,29 @@ fn parse_initial(path: &Path, file: &SceneFile, d: usize) -> Result<InitialCondi
         i.sedov.is_some(),
         i.noh.is_some(),
         i.taylor_green.is_some(),
+        i.scalar_riemann.is_some(),
     ];
     if given.iter().filter(|&&g| g).count() != 1 {
         return Err(invalid(
             path,
-            "[initial] needs exactly one of: riemann, uniform, sedov, noh, taylor_green",
+            "[initial] needs exactly one of: riemann, uniform, sedov, noh, taylor_green, scalar_riemann",
         ));
+    }
+    if let Some(r) = &i.scalar_riemann {
+        if file.scheme.kind != "kpm" || d != 1 {
+            return Err(invalid(
+                path,
+                "initial.scalar_riemann needs dimension = 1 and scheme kind = \"kpm\" (law = \"burgers\")",
+            ));
+        }
+        if ![r.x0, r.left, r.right].iter().all(|v| v.is_finite()) {
+            return Err(invalid(path, "initial.scalar_riemann values must be finite"));
+        }
+        return Ok(InitialCondition::ScalarRiemann {
+            x0: r.x0,
+            left: r.left,
+            right: r.right,
+        });
     }
     let positive = |key: &str, v: f64| {
         if v.is_finite() && v > 0.0 {

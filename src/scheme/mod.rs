@@ -69,4 +69,10 @@ pub trait Scheme: SemiDiscreteSystem {
     fn timings(&self) -> Vec<(String, f64)> {
         Vec::new()
     }
+    /// One CSV row per particle (with a header line) when the scene asked for particle dumps
+    /// (kpm `scheme.particle_dumps`); `None` otherwise. `pmol run` writes it next to each
+    /// snapshot as `particles_<k>.csv` and at the end as `particles_final.csv`.
+    fn particle_dump(&self, _x: &[f64]) -> Option<String> {
+        None
+    }
 }

@@ -6,6 +6,7 @@ use super::boundary::KpmBoundary;
 use super::collisions::Collisions;
 use super::equilibrium::Equilibrium;
 use super::interpolation::Interpolation;
+use super::realisation::{EulerRealisation, UnrealisableGamma};
 
 /// Configuration of the 1D kinetic particle method on [lo, hi] (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,6 +19,9 @@ pub struct KpmConfig {
     /// Total number of particles, buffer regions included.
     pub particles: usize,
     pub gamma: f64,
+    /// d = 1, 2 or 3 velocity components per particle (`realisation.rs`): γ ≤ (d + 2)/d, the
+    /// rest of the energy is carried as K = 2/(γ − 1) − d internal degrees of freedom.
+    pub velocity_components: usize,
     pub equilibrium: Equilibrium,
     pub collisions: Collisions,
     pub interpolation: Interpolation,
@@ -38,8 +42,14 @@ pub enum KpmError {
         particles: usize,
         cells: usize,
     },
-    /// γ outside (1, 3]: see `realisation.rs`.
-    InvalidGamma(f64),
+    /// γ outside (1, (d + 2)/d], or d outside 1..=3: see `realisation.rs`.
+    InvalidGamma(UnrealisableGamma),
+    /// DSMC with a velocity space it cannot relax (d = 1) or with internal degrees of freedom
+    /// (K > 0, which would need Borgnakke–Larsen exchange, not implemented).
+    DsmcVelocitySpace {
+        velocity_components: usize,
+        gamma: f64,
+    },
     /// The initial condition is not a physical state at a cell centre.
     NonPhysicalInitialState {
         cell: usize,
@@ -60,9 +70,15 @@ impl fmt::Display for KpmError {
                 f,
                 "{particles} particles for {cells} interpolation cells: need at least one per cell and fewer than 2^32"
             ),
-            Self::InvalidGamma(g) => write!(
+            Self::InvalidGamma(e) => e.fmt(f),
+            Self::DsmcVelocitySpace {
+                velocity_components,
+                gamma,
+            } => write!(
                 f,
-                "gamma = {g}: the 1D kinetic particle method realises 1 < gamma <= 3 only"
+                "collisions = dsmc with {velocity_components} velocity component(s) and gamma = {gamma}: \
+                 dsmc needs velocity_components = 2 or 3 and no internal energy, i.e. \
+                 gamma = (d + 2)/d (2 for d = 2, 5/3 for d = 3)"
             ),
             Self::NonPhysicalInitialState {
                 cell,
@@ -109,8 +125,19 @@ impl KpmConfig {
                 cells,
             });
         }
-        if !(self.gamma.is_finite() && self.gamma > 1.0 && self.gamma <= 3.0) {
-            return Err(KpmError::InvalidGamma(self.gamma));
+        let realisation = EulerRealisation::with_components(
+            self.equilibrium,
+            self.gamma,
+            self.velocity_components,
+        )
+        .map_err(KpmError::InvalidGamma)?;
+        if matches!(self.collisions, Collisions::Dsmc { .. })
+            && (self.velocity_components < 2 || realisation.internal_dof > 1e-12)
+        {
+            return Err(KpmError::DsmcVelocitySpace {
+                velocity_components: self.velocity_components,
+                gamma: self.gamma,
+            });
         }
         Ok(())
     }

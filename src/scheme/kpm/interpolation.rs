@@ -122,6 +122,16 @@ impl Bins {
     pub fn cell(&self, particle: usize) -> u32 {
         self.cell_of[particle]
     }
+
+    /// Every binned particle, cell by cell (cell c is `order()[offsets()[c]..offsets()[c + 1]]`).
+    pub fn order(&self) -> &[u32] {
+        &self.order
+    }
+
+    /// The start of each cell in [`order`](Self::order), and the total at the end.
+    pub fn offsets(&self) -> &[usize] {
+        &self.start
+    }
 }
 
 /// Density, velocity and specific thermal energy e (translational about the mean plus
@@ -129,7 +139,10 @@ impl Bins {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CellFields {
     pub rho: Vec<f64>,
+    /// Mean of the x component.
     pub velocity: Vec<f64>,
+    /// Means of the second and third velocity components (0 when the particles carry fewer).
+    pub transverse: Vec<[f64; 2]>,
     pub thermal: Vec<f64>,
 }
 
@@ -137,7 +150,16 @@ impl CellFields {
     fn resize(&mut self, cells: usize) {
         self.rho.resize(cells, 0.0);
         self.velocity.resize(cells, 0.0);
+        self.transverse.resize(cells, [0.0; 2]);
         self.thermal.resize(cells, 0.0);
+    }
+
+    /// Mean of velocity component k (0, 1, 2) in `cell`.
+    pub fn mean_velocity(&self, cell: usize, k: usize) -> f64 {
+        match k {
+            0 => self.velocity[cell],
+            _ => self.transverse.get(cell).map_or(0.0, |t| t[k - 1]),
+        }
     }
 
     /// (u, e) at position x: linear between the two nearest centres; the end cells' values
@@ -169,12 +191,14 @@ pub fn internal_energy(internal: &[f64], i: usize) -> f64 {
     internal.get(i).copied().unwrap_or(0.0)
 }
 
-/// Cell sums: ρ = n m/Δx, u = mean velocity, e = Σ((v − u)²/2 + ε)/n (two passes).
+/// Cell sums: ρ = n m/Δx, u = mean velocity, e = Σ(|v − u|²/2 + ε)/n (two passes).
+/// `velocity` holds `components` components, component-major (`sampling.rs`).
 pub fn cell_sums(
     grid: &CellGrid,
     bins: &Bins,
     particle_mass: f64,
     velocity: &[f64],
+    components: usize,
     internal: &[f64],
     out: &mut CellFields,
 ) {
@@ -182,17 +206,20 @@ pub fn cell_sums(
     let CellFields {
         rho,
         velocity: u,
+        transverse,
         thermal,
     } = out;
     rho.par_iter_mut()
         .zip(u.par_iter_mut())
+        .zip(transverse.par_iter_mut())
         .zip(thermal.par_iter_mut())
         .enumerate()
-        .for_each(|(cell, ((rho, u), e))| {
+        .for_each(|(cell, (((rho, u), u_transverse), e))| {
             let members = bins.members(cell).iter().map(|&i| i as usize);
-            let m = super::sampling::SetMoments::of(members, velocity, internal);
+            let m = super::sampling::SetMoments::of(members, velocity, components, internal);
             *rho = m.count as f64 * particle_mass / grid.spacing;
-            *u = m.mean_velocity;
+            *u = m.mean_velocity[0];
+            *u_transverse = [m.mean_velocity[1], m.mean_velocity[2]];
             *e = if m.count > 0 {
                 m.thermal / m.count as f64
             } else {
@@ -202,8 +229,9 @@ pub fn cell_sums(
 }
 
 /// Seed eq. 4.4 at the cell centres with h = Δx: ρ = Σ m W, ρu = Σ m v W,
-/// ρ(u²/2 + e) = Σ m (v²/2 + ε) W over the particles of the cells within the kernel's support.
-/// e is clamped at 0 (it is a difference and can round below zero in a cold cell).
+/// ρ(|u|²/2 + e) = Σ m (|v|²/2 + ε) W over the particles of the cells within the kernel's
+/// support. e is clamped at 0 (it is a difference and can round below zero in a cold cell).
+/// `velocity` holds `components` components, component-major.
 #[allow(clippy::too_many_arguments)]
 pub fn kernel_fields(
     grid: &CellGrid,
@@ -212,9 +240,11 @@ pub fn kernel_fields(
     particle_mass: f64,
     position: &[f64],
     velocity: &[f64],
+    components: usize,
     internal: &[f64],
     out: &mut CellFields,
 ) {
+    let particles = position.len();
     out.resize(grid.cells);
     let h = grid.spacing;
     let reach = (kernel.support() * h / grid.spacing).ceil() as i64;
@@ -222,15 +252,18 @@ pub fn kernel_fields(
     let CellFields {
         rho,
         velocity: u,
+        transverse,
         thermal,
     } = out;
     rho.par_iter_mut()
         .zip(u.par_iter_mut())
+        .zip(transverse.par_iter_mut())
         .zip(thermal.par_iter_mut())
         .enumerate()
-        .for_each(|(cell, ((rho, u), e))| {
+        .for_each(|(cell, (((rho, u), u_transverse), e))| {
             let centre = grid.centre(cell);
             let (mut mass, mut momentum, mut energy) = (0.0, 0.0, 0.0);
+            let mut transverse_momentum = [0.0; 2];
             for offset in -reach..=reach {
                 let c = cell as i64 + offset;
                 let c = if grid.periodic {
@@ -248,17 +281,32 @@ pub fn kernel_fields(
                     }
                     let w = particle_mass * kernel.value::<1>(dx.abs(), h);
                     let v = velocity[j];
+                    let mut kinetic = 0.5 * v * v;
+                    for k in 1..components {
+                        let vk = velocity[k * particles + j];
+                        transverse_momentum[k - 1] += w * vk;
+                        kinetic += 0.5 * vk * vk;
+                    }
                     mass += w;
                     momentum += w * v;
-                    energy += w * (0.5 * v * v + internal_energy(internal, j));
+                    energy += w * (kinetic + internal_energy(internal, j));
                 }
             }
             *rho = mass;
             if mass > 0.0 {
                 *u = momentum / mass;
-                *e = (energy / mass - 0.5 * *u * *u).max(0.0);
+                *u_transverse = transverse_momentum.map(|p| p / mass);
+                let transverse_kinetic: f64 =
+                    u_transverse.iter().map(|uk| 0.5 * uk * uk).sum();
+                let thermal = if components > 1 {
+                    energy / mass - 0.5 * *u * *u - transverse_kinetic
+                } else {
+                    energy / mass - 0.5 * *u * *u
+                };
+                *e = thermal.max(0.0);
             } else {
                 *u = 0.0;
+                *u_transverse = [0.0; 2];
                 *e = 0.0;
             }
         });
@@ -305,7 +353,7 @@ mod tests {
         let mut bins = Bins::default();
         bins.rebuild(&grid, &x);
         let mut f = CellFields::default();
-        cell_sums(&grid, &bins, 0.1, &v, &eps, &mut f);
+        cell_sums(&grid, &bins, 0.1, &v, 1, &eps, &mut f);
         assert_eq!(f.rho, vec![0.4, 0.2]);
         assert_eq!(f.velocity, vec![2.0, -1.0]);
         // ((1 − 2)²/2 + (3 − 2)²/2 + 0.5 + 0.5)/2 = 1.

@@ -1,9 +1,10 @@
-//! Kinetic particle methods (seed sec. 4, eqs. 4.1–4.6) in one space dimension with one
-//! velocity component.
+//! Kinetic particle methods (seed sec. 4, eqs. 4.1–4.6) in one space dimension with 1, 2 or 3
+//! velocity components.
 //!
 //! The gas is a set of n particles (xᵢ, vᵢ) of equal mass m in phase space, the particle
 //! approximation f ≈ m Σᵢ δ(x − xᵢ) δ(v − vᵢ) of the kinetic density of the Boltzmann equation
-//! (seed eq. 4.1). A step of the splitting is
+//! (seed eq. 4.1); vᵢ has d = `scheme.velocity_components` components (default 1), of which the
+//! first streams along x. A step of the splitting is
 //!
 //! 1. free streaming, seed eq. 4.5: ẋᵢ = vᵢ, v̇ᵢ = 0 — the semi-discrete system that the chosen
 //!    integrator advances (every explicit method is exact on it; adaptive diffsol methods are
@@ -12,10 +13,12 @@
 //!    [`after_step`](SemiDiscreteSystem::after_step) operator: with `projection` (ε → 0) every
 //!    particle is resampled from the local equilibrium whose ρ, u, E come from the interpolation
 //!    (seed eq. 4.4, or cell sums); with `bgk` each particle with probability 1 − e^{−Δt/ε};
-//!    with `none` not at all (free molecular flow).
+//!    with `dsmc` Bird's no-time-counter binary collisions of hard-sphere or VHS molecules
+//!    ([`dsmc`]); with `none` not at all (free molecular flow).
 //!
 //! The equilibrium is one of the shape functions of [`Equilibrium`] (Maxwellian, Kaniel,
-//! three-delta); γ ≠ 3 is realised with an internal energy per particle ([`realisation`]). The
+//! three-delta), applied to each velocity component; γ < (d + 2)/d is realised with an internal
+//! energy per particle ([`realisation`]; dsmc refuses internal energy). The
 //! resampling is moment-matched per interpolation cell ([`sampling`]), so the projection
 //! conserves mass, momentum and energy to round-off. Random numbers come from a counter-based
 //! generator keyed by (seed, step, particle) ([`rng`]): the same seed gives the same bits on
@@ -31,11 +34,12 @@
 //! | cells, bins, cell sums and kernel interpolation (eq. 4.4) | `interpolation.rs` |
 //! | the projection / BGK resampling operator | `projection.rs` |
 //! | collision models | `collisions.rs` |
+//! | Bird's DSMC (NTC, hard sphere / VHS) | `dsmc.rs` |
 //! | transmissive (buffer), periodic and wall ends | `boundary.rs` |
 //! | exact free molecular Riemann solution | `free_molecular.rs` |
+//! | the scalar law: Burgers' equation | `burgers.rs` |
 //! | scene coupling | `scene.rs` |
 //!
-//! Not implemented: 2D/3D velocity spaces, Bird's DSMC collisions, particle dumps.
 //!
 //! # Example
 //!
@@ -46,7 +50,7 @@
 //!
 //! let config = KpmConfig {
 //!     lo: 0.0, hi: 1.0, resolution: 50, particles: 20_000, gamma: 1.4,
-//!     equilibrium: Equilibrium::Kaniel, collisions: Collisions::Projection,
+//!     velocity_components: 1, equilibrium: Equilibrium::Kaniel, collisions: Collisions::Projection,
 //!     interpolation: Interpolation::Cells,
 //!     boundary: KpmBoundary::Transmissive { buffer_cells: 25 }, seed: 1,
 //! };
@@ -62,8 +66,10 @@
 //! ```
 
 mod boundary;
+pub mod burgers;
 mod collisions;
 mod config;
+pub mod dsmc;
 pub mod equilibrium;
 pub mod free_molecular;
 pub mod interpolation;
@@ -87,6 +93,7 @@ use rayon::prelude::*;
 
 use super::{Fields, Scheme, Totals};
 use crate::euler::Primitive;
+use dsmc::{CollisionRate, Dsmc, DsmcStep};
 use interpolation::{cell_sums, kernel_fields, Bins, CellFields, CellGrid};
 use pmol_integrators::{AfterStep, Partition, SemiDiscreteSystem, StableStep, SystemError};
 use realisation::EulerRealisation;
@@ -97,8 +104,9 @@ const INITIAL_STEP: u64 = u64::MAX;
 
 /// The 1D kinetic particle method (module documentation).
 ///
-/// State vector: positions x₀…x_{n−1}, then velocities v₀…v_{n−1}, then (for γ < 3) the
-/// internal energies per unit mass ε₀…ε_{n−1}.
+/// State vector: positions x₀…x_{n−1}, then the d velocity components component by component
+/// (all vₓ, then all v_y, then all v_z), then (for K > 0) the internal energies per unit mass
+/// ε₀…ε_{n−1}.
 #[derive(Clone, Debug)]
 pub struct KpmScheme {
     config: KpmConfig,
@@ -108,8 +116,11 @@ pub struct KpmScheme {
     domain_cells: Range<usize>,
     particle_mass: f64,
     projection: Projection,
+    dsmc: Dsmc,
     steps: u64,
     resampled: u64,
+    dsmc_totals: DsmcStep,
+    particle_dumps: bool,
 }
 
 impl KpmScheme {
@@ -122,8 +133,12 @@ impl KpmScheme {
         F: Fn(f64) -> Primitive<1>,
     {
         config.validate()?;
-        let realisation = EulerRealisation::new(config.equilibrium, config.gamma)
-            .map_err(|e| KpmError::InvalidGamma(e.0))?;
+        let realisation = EulerRealisation::with_components(
+            config.equilibrium,
+            config.gamma,
+            config.velocity_components,
+        )
+        .map_err(KpmError::InvalidGamma)?;
         let cells = config.domain_cells();
         let spacing = (config.hi - config.lo) / cells as f64;
         let buffer = config.buffer_cells();
@@ -148,12 +163,13 @@ impl KpmScheme {
             }
             target.rho.push(w.rho);
             target.velocity.push(w.velocity[0]);
+            target.transverse.push([0.0; 2]);
             target.thermal.push(w.p / ((config.gamma - 1.0) * w.rho));
         }
         let total_mass: f64 = target.rho.iter().map(|r| r * spacing).sum();
         let n = config.particles;
         let particle_mass = total_mass / n as f64;
-        let components = if realisation.internal_dof > 0.0 { 3 } else { 2 };
+        let components = Self::components_of(realisation);
         let mut state = vec![0.0; components * n];
         // Mass quantiles.
         let mut cell = 0;
@@ -174,12 +190,15 @@ impl KpmScheme {
             domain_cells: buffer..buffer + cells,
             particle_mass,
             projection: Projection::default(),
+            dsmc: Dsmc::default(),
             steps: 0,
             resampled: 0,
+            dsmc_totals: DsmcStep::default(),
+            particle_dumps: false,
         };
         let ctx = scheme.context();
         let (position, rest) = state.split_at_mut(n);
-        let (velocity, internal) = rest.split_at_mut(n);
+        let (velocity, internal) = rest.split_at_mut(realisation.velocity_components * n);
         scheme.projection.apply(
             &ctx,
             INITIAL_STEP,
@@ -209,9 +228,30 @@ impl KpmScheme {
         self.particle_mass
     }
 
-    /// Number of particle resamplings (collisions) so far.
+    /// Number of particle resamplings (projection, BGK collisions) so far.
     pub fn resampled(&self) -> u64 {
         self.resampled
+    }
+
+    /// DSMC candidate pairs and accepted binary collisions so far.
+    pub fn dsmc_totals(&self) -> DsmcStep {
+        self.dsmc_totals
+    }
+
+    /// Makes [`Scheme::particle_dump`] return the particles (scene key `scheme.particle_dumps`).
+    pub fn with_particle_dumps(mut self, on: bool) -> Self {
+        self.particle_dumps = on;
+        self
+    }
+
+    /// d, the velocity components per particle.
+    pub fn velocity_components(&self) -> usize {
+        self.realisation.velocity_components
+    }
+
+    /// State components per particle: x, d velocity components, ε when K > 0.
+    fn components_of(realisation: EulerRealisation) -> usize {
+        1 + realisation.velocity_components + usize::from(realisation.internal_dof > 0.0)
     }
 
     fn particles(&self) -> usize {
@@ -228,10 +268,11 @@ impl KpmScheme {
         }
     }
 
-    fn split<'a>(&self, x: &'a [f64]) -> (&'a [f64], &'a [f64], &'a [f64]) {
+    /// Positions, velocities (d components, component-major) and internal energies.
+    pub fn split<'a>(&self, x: &'a [f64]) -> (&'a [f64], &'a [f64], &'a [f64]) {
         let n = self.particles();
         let (position, rest) = x.split_at(n);
-        let (velocity, internal) = rest.split_at(n);
+        let (velocity, internal) = rest.split_at(self.velocity_components() * n);
         (position, velocity, internal)
     }
 
@@ -248,6 +289,7 @@ impl KpmScheme {
                 &bins,
                 self.particle_mass,
                 velocity,
+                self.velocity_components(),
                 internal,
                 &mut fields,
             ),
@@ -258,6 +300,7 @@ impl KpmScheme {
                 self.particle_mass,
                 position,
                 velocity,
+                self.velocity_components(),
                 internal,
                 &mut fields,
             ),
@@ -271,15 +314,10 @@ impl KpmScheme {
 
 impl SemiDiscreteSystem for KpmScheme {
     fn len(&self) -> usize {
-        let components = if self.realisation.internal_dof > 0.0 {
-            3
-        } else {
-            2
-        };
-        components * self.particles()
+        Self::components_of(self.realisation) * self.particles()
     }
 
-    /// Free streaming, seed eq. 4.5: d xᵢ/dt = vᵢ, d vᵢ/dt = 0, d εᵢ/dt = 0.
+    /// Free streaming, seed eq. 4.5: d xᵢ/dt = vₓᵢ, d vᵢ/dt = 0, d εᵢ/dt = 0.
     fn rhs(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
         let n = self.particles();
         dxdt[..n].copy_from_slice(&x[n..2 * n]);
@@ -311,8 +349,9 @@ impl SemiDiscreteSystem for KpmScheme {
     /// The ends (`boundary.rs`), then the collision step (`collisions.rs`, `projection.rs`).
     fn after_step(&mut self, _t: f64, dt: f64, x: &mut [f64]) -> Result<AfterStep, SystemError> {
         let n = self.particles();
+        let d = self.velocity_components();
         let (position, rest) = x.split_at_mut(n);
-        let (velocity, internal) = rest.split_at_mut(n);
+        let (velocity, internal) = rest.split_at_mut(d * n);
         let moved = self
             .config
             .boundary
@@ -333,8 +372,24 @@ impl SemiDiscreteSystem for KpmScheme {
             );
         }
         self.resampled += resampled as u64;
+        let mut collided = 0;
+        if let Collisions::Dsmc { knudsen, molecule } = self.config.collisions {
+            let rate = CollisionRate::new(knudsen, molecule, d);
+            let step = self.dsmc.apply(
+                rate,
+                &self.grid,
+                self.particle_mass,
+                CounterRng::new(self.config.seed),
+                self.steps,
+                dt,
+                position,
+                velocity,
+            );
+            collided = step.collisions;
+            self.dsmc_totals = self.dsmc_totals + step;
+        }
         Ok(AfterStep {
-            state_modified: moved || resampled > 0,
+            state_modified: moved || resampled > 0 || collided > 0,
             sparsity_changed: false,
         })
     }
@@ -373,16 +428,25 @@ impl Scheme for KpmScheme {
         }
     }
 
-    /// Σ m, Σ m v, Σ m (v²/2 + ε) over every particle (buffers and escaped particles included:
-    /// these are the quantities the collisions conserve).
+    /// Σ m, Σ m v (each of the d components), Σ m (|v|²/2 + ε) over every particle (buffers
+    /// and escaped particles included: these are the quantities the collisions conserve).
     fn totals(&self, x: &[f64]) -> Totals {
         let (_, velocity, internal) = self.split(x);
+        let n = self.particles();
+        let d = self.velocity_components();
         let m = self.particle_mass;
         let mut totals = Totals::default();
-        for (i, v) in velocity.iter().enumerate() {
-            totals.mass += m;
+        for i in 0..n {
+            let v = velocity[i];
+            let mut kinetic = 0.5 * v * v;
             totals.momentum[0] += m * v;
-            totals.energy += m * (0.5 * v * v + interpolation::internal_energy(internal, i));
+            for k in 1..d {
+                let vk = velocity[k * n + i];
+                totals.momentum[k] += m * vk;
+                kinetic += 0.5 * vk * vk;
+            }
+            totals.mass += m;
+            totals.energy += m * (kinetic + interpolation::internal_energy(internal, i));
         }
         totals
     }
@@ -393,9 +457,15 @@ impl Scheme for KpmScheme {
             "free_streaming".to_string(),
             format!("collisions = {}", c.collisions.name()),
         ];
-        if let Collisions::Bgk { knudsen } = c.collisions {
-            effects.push(format!("knudsen = {knudsen}"));
+        match c.collisions {
+            Collisions::Bgk { knudsen } => effects.push(format!("knudsen = {knudsen}")),
+            Collisions::Dsmc { knudsen, molecule } => {
+                effects.push(format!("knudsen = {knudsen}"));
+                effects.push(format!("molecule = {}", molecule.name()));
+            }
+            _ => {}
         }
+        effects.push(format!("velocity_components = {}", c.velocity_components));
         effects.extend([
             format!("equilibrium = {}", c.equilibrium),
             format!(
@@ -415,12 +485,48 @@ impl Scheme for KpmScheme {
         effects
     }
 
+    /// `x,v_x[,v_y,v_z][,internal_energy],weight`: one row per particle (buffers and escaped
+    /// particles included), weight = the particle mass.
+    fn particle_dump(&self, x: &[f64]) -> Option<String> {
+        if !self.particle_dumps {
+            return None;
+        }
+        let (position, velocity, internal) = self.split(x);
+        let (n, d) = (self.particles(), self.velocity_components());
+        let mut text = String::from(match d {
+            1 => "x,v_x",
+            2 => "x,v_x,v_y",
+            _ => "x,v_x,v_y,v_z",
+        });
+        if !internal.is_empty() {
+            text.push_str(",internal_energy");
+        }
+        text.push_str(",weight\n");
+        for i in 0..n {
+            use std::fmt::Write;
+            let _ = write!(text, "{:e}", position[i]);
+            for k in 0..d {
+                let _ = write!(text, ",{:e}", velocity[k * n + i]);
+            }
+            if !internal.is_empty() {
+                let _ = write!(text, ",{:e}", internal[i]);
+            }
+            let _ = writeln!(text, ",{:e}", self.particle_mass);
+        }
+        Some(text)
+    }
+
     fn state_layout(&self) -> Vec<(String, usize)> {
         let n = self.particles();
-        let mut layout = vec![
-            ("positions x_i".to_string(), n),
-            ("velocities v_i".to_string(), n),
-        ];
+        let mut layout = vec![("positions x_i".to_string(), n)];
+        match self.velocity_components() {
+            1 => layout.push(("velocities v_i".to_string(), n)),
+            d => {
+                for axis in ["x", "y", "z"].iter().take(d) {
+                    layout.push((format!("velocities v_{axis},i"), n));
+                }
+            }
+        }
         if self.realisation.internal_dof > 0.0 {
             layout.push(("internal energies eps_i".to_string(), n));
         }

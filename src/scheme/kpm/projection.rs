@@ -56,28 +56,31 @@ pub struct Projection {
     maps: Vec<Option<MomentMatch>>,
 }
 
-/// One equilibrium draw for a particle with local velocity u and specific thermal energy e.
+/// Component k of one equilibrium draw for a particle with local mean velocity component uₖ
+/// and specific thermal energy e: uₖ + √T w with w ~ f* (the product equilibrium of
+/// `realisation.rs`; each component has its own pair of streams).
 #[inline]
-fn draw(
+fn draw_component(
     ctx: &ProjectionContext,
     shape: Equilibrium,
     step: u64,
     particle: usize,
+    component: usize,
     u: f64,
     e: f64,
-) -> (f64, f64) {
+) -> f64 {
     let temperature = e / ctx.realisation.thermal_factor();
-    let u1 = ctx
-        .rng
-        .uniform(step, particle as u64, Stream::VelocityFirst);
-    let u2 = ctx
-        .rng
-        .uniform(step, particle as u64, Stream::VelocitySecond);
-    let w = shape.sample(u1, u2);
-    (
-        u + temperature.sqrt() * w,
-        0.5 * ctx.realisation.internal_dof * temperature,
-    )
+    let (first, second) = Stream::velocity_pair(component);
+    let u1 = ctx.rng.uniform(step, particle as u64, first);
+    let u2 = ctx.rng.uniform(step, particle as u64, second);
+    u + temperature.sqrt() * shape.sample(u1, u2)
+}
+
+/// The equilibrium internal energy ε = K T/2 (`realisation.rs`).
+#[inline]
+fn equilibrium_internal(ctx: &ProjectionContext, e: f64) -> f64 {
+    let temperature = e / ctx.realisation.thermal_factor();
+    0.5 * ctx.realisation.internal_dof * temperature
 }
 
 impl Projection {
@@ -88,7 +91,8 @@ impl Projection {
 
     /// Resamples every particle inside the grid with probability `probability` (1: the
     /// projection phase; 1 − e^{−Δt/ε}: BGK) and returns how many were resampled.
-    /// `internal` is empty for γ = 3.
+    /// `velocity` holds d = `ctx.realisation.velocity_components` components, component-major;
+    /// `internal` is empty when K = 0.
     #[allow(clippy::too_many_arguments)]
     pub fn apply(
         &mut self,
@@ -101,6 +105,7 @@ impl Projection {
         internal: &mut [f64],
     ) -> usize {
         let n = position.len();
+        let d = ctx.realisation.velocity_components;
         let grid = &ctx.grid;
         self.bins.rebuild(grid, position);
         let bins = &self.bins;
@@ -126,6 +131,7 @@ impl Projection {
                         bins,
                         ctx.particle_mass,
                         velocity,
+                        d,
                         internal,
                         &mut self.fields,
                     ),
@@ -136,6 +142,7 @@ impl Projection {
                         ctx.particle_mass,
                         position,
                         velocity,
+                        d,
                         internal,
                         &mut self.fields,
                     ),
@@ -150,23 +157,39 @@ impl Projection {
             (target, ctx.interpolation),
             (Target::OwnMoments, Interpolation::Kernel(_))
         );
-        self.draw_velocity.resize(n, 0.0);
+        // The x component follows u(xᵢ) with kernel interpolation; the transverse means (zero
+        // in a 1D flow unless the initial state has them) are taken per cell.
+        let local = |i: usize| -> (usize, f64, f64) {
+            let c = bins.cell(i) as usize;
+            if by_position {
+                let (u, e) = fields.at(grid, position[i]);
+                (c, u, e)
+            } else {
+                (c, fields.velocity[c], fields.thermal[c])
+            }
+        };
+        self.draw_velocity.resize(d * n, 0.0);
         self.draw_internal.resize(n, 0.0);
         self.draw_velocity
-            .par_iter_mut()
-            .zip(self.draw_internal.par_iter_mut())
+            .par_chunks_mut(n)
             .enumerate()
-            .for_each(|(i, (v, e))| {
-                if !selected[i] {
-                    return;
+            .for_each(|(k, component)| {
+                component.par_iter_mut().enumerate().for_each(|(i, v)| {
+                    if !selected[i] {
+                        return;
+                    }
+                    let (c, u_x, e) = local(i);
+                    let u = if k == 0 { u_x } else { fields.mean_velocity(c, k) };
+                    *v = draw_component(ctx, shape, step, i, k, u, e);
+                });
+            });
+        self.draw_internal
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, e)| {
+                if selected[i] {
+                    *e = equilibrium_internal(ctx, local(i).2);
                 }
-                let (u_local, e_local) = if by_position {
-                    fields.at(grid, position[i])
-                } else {
-                    let c = bins.cell(i) as usize;
-                    (fields.velocity[c], fields.thermal[c])
-                };
-                (*v, *e) = draw(ctx, shape, step, i, u_local, e_local);
             });
 
         // Per cell: the affine map from the draws to the target moments.
@@ -182,12 +205,13 @@ impl Projection {
                     .iter()
                     .map(|&i| i as usize)
                     .filter(|&i| selected[i]);
-                let sample = SetMoments::of(members.clone(), draw_velocity, draw_internal_or_none);
+                let sample =
+                    SetMoments::of(members.clone(), draw_velocity, d, draw_internal_or_none);
                 let wanted = match target {
-                    Target::OwnMoments => SetMoments::of(members, velocity, internal),
+                    Target::OwnMoments => SetMoments::of(members, velocity, d, internal),
                     Target::Fields(given) => SetMoments {
                         count: sample.count,
-                        mean_velocity: given.velocity[c],
+                        mean_velocity: [0, 1, 2].map(|k| given.mean_velocity(c, k)),
                         thermal: sample.count as f64 * given.thermal[c],
                     },
                 };
@@ -204,15 +228,21 @@ impl Projection {
                 None
             }
         };
-        velocity.par_iter_mut().enumerate().for_each(|(i, v)| {
-            if let Some(map) = matched(i) {
-                *v = map.apply(draw_velocity[i], 0.0).0;
-            }
-        });
+        velocity
+            .par_chunks_mut(n)
+            .enumerate()
+            .for_each(|(k, component)| {
+                let draws = &draw_velocity[k * n..(k + 1) * n];
+                component.par_iter_mut().enumerate().for_each(|(i, v)| {
+                    if let Some(map) = matched(i) {
+                        *v = map.velocity(k, draws[i]);
+                    }
+                });
+            });
         if has_internal {
             internal.par_iter_mut().enumerate().for_each(|(i, e)| {
                 if let Some(map) = matched(i) {
-                    *e = map.apply(0.0, internal_energy(draw_internal, i)).1;
+                    *e = map.internal(internal_energy(draw_internal, i));
                 }
             });
         }

@@ -2,21 +2,28 @@
 //! function G(Φ, v) with ∫G dv = Φ and ∫v G dv = F(Φ), for the 1D Euler equations and for
 //! Burgers' equation.
 //!
-//! # Euler with any γ ≤ 3
-//! With one velocity component the equilibrium f = ρ/√T f*((v − u)/√T) carries the energy
-//! ρu²/2 + ρT/2, i.e. the γ = 3 gas of the seed's formula. A gas with K further (internal)
-//! degrees of freedom is realised by letting every particle carry an internal energy per unit
-//! mass ε; in equilibrium ε = K T/2 (the mean of the Borgnakke–Larsen internal-energy
-//! distribution; kept deterministic here, which leaves the moments below unchanged and adds no
-//! noise). The kinetic function is G = (1, v, v²/2 + KT/2) f and
+//! # Euler with d = 1, 2 or 3 velocity components and any γ ≤ (d + 2)/d
+//! The particles move in one space dimension but carry d velocity components (scene key
+//! `scheme.velocity_components`). With the product equilibrium
+//! f = ρ Πₖ T^{−1/2} f*((vₖ − uₖ)/√T) (u = (u, 0, 0) in a 1D flow) the translational energy is
+//! ρ|u|²/2 + d ρT/2, i.e. the gas with d translational degrees of freedom, γ = (d + 2)/d:
+//! γ = 3 for d = 1 (the seed's formula), 2 for d = 2, 5/3 for d = 3 (the monatomic gas). A
+//! gas with K further (internal) degrees of freedom is realised by letting every particle carry
+//! an internal energy per unit mass ε; in equilibrium ε = K T/2 (the mean of the
+//! Borgnakke–Larsen internal-energy distribution; kept deterministic here, which leaves the
+//! moments below unchanged and adds no noise). The kinetic function is
+//! G = (1, vₓ, |v|²/2 + KT/2) f and, with the consistency moments m₀ = m₂ = 1, m₁ = m₃ = 0 of
+//! f* in every component (`equilibrium.rs`) and ∫vₓ v_y² f = ρuT,
 //!
 //! ```text
-//!     ∫G  = (ρ, ρu, ρu²/2 + (1 + K)ρT/2)             = (ρ, ρu, E),
-//!     ∫vG = (ρu, ρu² + ρT, (ρu²/2 + (3 + K)ρT/2) u)    = (ρu, ρu² + p, (E + p)u),
+//!     ∫G   = (ρ, ρu, ρu²/2 + (d + K)ρT/2)               = (ρ, ρu, E),
+//!     ∫vₓG = (ρu, ρu² + ρT, (ρu²/2 + (d + 2 + K)ρT/2) u)  = (ρu, ρu² + p, (E + p)u),
 //! ```
 //!
-//! with p = ρT and ρe = (1 + K) p/2, i.e. γ = (K + 3)/(K + 1), K = 2/(γ − 1) − 1: γ = 3 ↔ K = 0,
-//! γ = 5/3 ↔ K = 2, γ = 7/5 ↔ K = 4. γ > 3 would need K < 0 and is refused.
+//! with p = ρT and ρe = (d + K) p/2, i.e. γ = (d + 2 + K)/(d + K), K = 2/(γ − 1) − d:
+//! with d = 1, γ = 3 ↔ K = 0, γ = 5/3 ↔ K = 2, γ = 7/5 ↔ K = 4; with d = 3, γ = 5/3 ↔ K = 0,
+//! γ = 7/5 ↔ K = 2 (the rotational modes of a diatomic gas). γ > (d + 2)/d would need K < 0
+//! and is refused with an error that names d and the largest γ it realises.
 //!
 //! # Burgers
 //! Φ = u, F(u) = u²/2. The two-delta realisation
@@ -34,17 +41,25 @@
 
 use super::equilibrium::Equilibrium;
 
-/// γ > 3 (or not > 1) has no realisation with one velocity component and K ≥ 0 internal
-/// degrees of freedom.
+/// γ > (d + 2)/d (or not > 1) has no realisation with d velocity components and K ≥ 0
+/// internal degrees of freedom; d outside 1..=3 is no velocity space.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UnrealisableGamma(pub f64);
+pub struct UnrealisableGamma {
+    pub gamma: f64,
+    pub velocity_components: usize,
+}
 
 impl std::fmt::Display for UnrealisableGamma {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let d = self.velocity_components;
+        if !(1..=3).contains(&d) {
+            return write!(f, "velocity_components = {d}: kpm realises 1, 2 or 3");
+        }
         write!(
             f,
-            "gamma = {} cannot be realised with one velocity component: kpm needs 1 < gamma <= 3",
-            self.0
+            "gamma = {} cannot be realised with {d} velocity component(s): kpm needs 1 < gamma <= (d + 2)/d = {}",
+            self.gamma,
+            (d as f64 + 2.0) / d as f64
         )
     }
 }
@@ -55,29 +70,59 @@ impl std::error::Error for UnrealisableGamma {}
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EulerRealisation {
     pub shape: Equilibrium,
-    /// K = 2/(γ − 1) − 1 ≥ 0.
+    /// K = 2/(γ − 1) − d ≥ 0.
     pub internal_dof: f64,
+    /// d, the number of velocity components each particle carries (1, 2 or 3).
+    pub velocity_components: usize,
 }
 
 impl EulerRealisation {
+    /// One velocity component (the seed's formula).
     pub fn new(shape: Equilibrium, gamma: f64) -> Result<Self, UnrealisableGamma> {
-        if !(gamma.is_finite() && gamma > 1.0 && gamma <= 3.0) {
-            return Err(UnrealisableGamma(gamma));
+        Self::with_components(shape, gamma, 1)
+    }
+
+    /// d velocity components, K = 2/(γ − 1) − d internal degrees of freedom (module docs).
+    pub fn with_components(
+        shape: Equilibrium,
+        gamma: f64,
+        velocity_components: usize,
+    ) -> Result<Self, UnrealisableGamma> {
+        let d = velocity_components as f64;
+        let refused = UnrealisableGamma {
+            gamma,
+            velocity_components,
+        };
+        if !(1..=3).contains(&velocity_components)
+            || !(gamma.is_finite() && gamma > 1.0 && gamma <= (d + 2.0) / d * (1.0 + 1e-12))
+        {
+            return Err(refused);
         }
+        // γ = (d + 2)/d written in decimal rounds K to ±1e−15: that is the gas without
+        // internal energy.
+        let k = 2.0 / (gamma - 1.0) - d;
         Ok(Self {
             shape,
-            internal_dof: (2.0 / (gamma - 1.0) - 1.0).max(0.0),
+            internal_dof: if k < 1e-9 { 0.0 } else { k },
+            velocity_components,
         })
     }
 
-    /// γ = (K + 3)/(K + 1).
+    /// γ = (d + 2 + K)/(d + K).
     pub fn gamma(&self) -> f64 {
-        (self.internal_dof + 3.0) / (self.internal_dof + 1.0)
+        let d = self.velocity_components as f64;
+        (self.internal_dof + d + 2.0) / (self.internal_dof + d)
     }
 
-    /// (1 + K)/2: the thermal energy per unit mass is this times T.
+    /// (d + K)/2: the thermal energy per unit mass is this times T.
     pub fn thermal_factor(&self) -> f64 {
-        0.5 * (1.0 + self.internal_dof)
+        0.5 * (self.velocity_components as f64 + self.internal_dof)
+    }
+
+    /// (d − 1 + K)/2: the thermal energy per unit mass and unit T of the transverse
+    /// components and the internal modes, which travel with vₓ in the energy flux.
+    fn transverse_factor(&self) -> f64 {
+        0.5 * ((self.velocity_components - 1) as f64 + self.internal_dof)
     }
 
     /// ∫ v^k f(v) dv = ρ Σ_j C(k, j) u^{k−j} T^{j/2} m_j from the shape's exact moments.
@@ -92,23 +137,23 @@ impl EulerRealisation {
         rho * sum
     }
 
-    /// Φ = ∫(1, v, v²/2 + KT/2) f dv.
+    /// Φ = ∫(1, vₓ, |v|²/2 + KT/2) f dv (ρ, u along x; the transverse means are zero).
     pub fn conserved(&self, rho: f64, u: f64, temperature: f64) -> [f64; 3] {
         let m = |k| self.velocity_moment(rho, u, temperature, k);
         [
             m(0),
             m(1),
-            0.5 * m(2) + 0.5 * self.internal_dof * temperature * m(0),
+            0.5 * m(2) + self.transverse_factor() * temperature * m(0),
         ]
     }
 
-    /// F(Φ) = ∫v(1, v, v²/2 + KT/2) f dv.
+    /// F(Φ) = ∫vₓ(1, vₓ, |v|²/2 + KT/2) f dv.
     pub fn flux(&self, rho: f64, u: f64, temperature: f64) -> [f64; 3] {
         let m = |k| self.velocity_moment(rho, u, temperature, k);
         [
             m(1),
             m(2),
-            0.5 * m(3) + 0.5 * self.internal_dof * temperature * m(1),
+            0.5 * m(3) + self.transverse_factor() * temperature * m(1),
         ]
     }
 }
@@ -149,5 +194,23 @@ mod tests {
         assert!(EulerRealisation::new(Equilibrium::Kaniel, 1.0).is_err());
         let r = EulerRealisation::new(Equilibrium::Kaniel, 1.4).unwrap();
         assert!((r.gamma() - 1.4).abs() < 1e-14);
+    }
+
+    #[test]
+    fn velocity_space_sets_the_largest_gamma() {
+        let k = |g, d| {
+            EulerRealisation::with_components(Equilibrium::Maxwellian, g, d)
+                .map(|r| r.internal_dof)
+        };
+        assert_eq!(k(2.0, 2), Ok(0.0));
+        assert!((k(1.4, 2).unwrap() - 3.0).abs() < 1e-14);
+        assert_eq!(k(5.0 / 3.0, 3), Ok(0.0));
+        assert!((k(1.4, 3).unwrap() - 2.0).abs() < 1e-14);
+        let refused = k(1.8, 3).unwrap_err();
+        assert!(refused.to_string().contains("(d + 2)/d = 1.666"), "{refused}");
+        assert!(k(1.4, 4).unwrap_err().to_string().contains("1, 2 or 3"));
+        let r = EulerRealisation::with_components(Equilibrium::Kaniel, 1.4, 3).unwrap();
+        assert!((r.gamma() - 1.4).abs() < 1e-14);
+        assert!((r.thermal_factor() - 2.5).abs() < 1e-14);
     }
 }

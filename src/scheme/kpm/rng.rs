@@ -33,6 +33,33 @@ pub enum Stream {
     VelocitySecond = 2,
     /// The BGK decision "does this particle collide in this step".
     Collision = 3,
+    /// First and second uniforms of the second velocity component's sample.
+    VelocityYFirst = 4,
+    VelocityYSecond = 5,
+    /// First and second uniforms of the third velocity component's sample.
+    VelocityZFirst = 6,
+    VelocityZSecond = 7,
+    /// DSMC (`dsmc.rs`): the randomised rounding of a cell's candidate count, keyed by cell.
+    CandidateRounding = 8,
+    /// DSMC: the first and second member of a candidate pair, keyed by (cell, candidate).
+    PairFirst = 9,
+    PairSecond = 10,
+    /// DSMC: the acceptance test σg/(σg)_max of a candidate pair.
+    Acceptance = 11,
+    /// DSMC: the two angles of the post-collision relative velocity.
+    ScatteringPolar = 12,
+    ScatteringAzimuth = 13,
+}
+
+impl Stream {
+    /// The two streams of velocity component `k` (0, 1, 2) of an equilibrium draw.
+    pub const fn velocity_pair(k: usize) -> (Stream, Stream) {
+        match k {
+            0 => (Stream::VelocityFirst, Stream::VelocitySecond),
+            1 => (Stream::VelocityYFirst, Stream::VelocityYSecond),
+            _ => (Stream::VelocityZFirst, Stream::VelocityZSecond),
+        }
+    }
 }
 
 /// A seeded counter-based generator. Cheap to copy; it holds only the hashed seed.

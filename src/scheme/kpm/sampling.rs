@@ -1,6 +1,9 @@
 //! Moment-matched resampling: the step that makes the projection phase conservative to
 //! round-off.
 //!
+//! Velocities are stored component-major: with d components and n particles, component k of
+//! particle i is `velocity[k·n + i]`. Below, v is the d-vector and v² = |v|².
+//!
 //! Velocities drawn from f* reproduce the cell's moments only statistically (errors of order
 //! 1/√n). To conserve exactly, the new velocities v*ᵢ and internal energies ε*ᵢ of the n
 //! particles of one cell (all of equal mass m) are mapped affinely,
@@ -19,41 +22,48 @@
 //! atoms move slightly, for Kaniel's the support rescales).
 //!
 //! Thermal energies are computed about the mean (two passes), never as E − n v̄²/2, so that a
-//! cold cell does not get a negative Θ by cancellation. When Θ* = 0 (one particle with K = 0,
-//! or every draw on the same atom) no affine map exists; the cell then keeps its old particles,
-//! which conserves trivially.
-
-/// Count, mean velocity and thermal energy per unit particle mass of a set of particles.
+//! cold cell does not get a negative Θ by cance/// Count, mean velocity and thermal energy per unit particle mass of a set of particles.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SetMoments {
     pub count: usize,
-    pub mean_velocity: f64,
-    /// Σ((vᵢ − v̄)²/2 + εᵢ).
+    /// Mean of each velocity component (unused components 0).
+    pub mean_velocity: [f64; 3],
+    /// Σ(|vᵢ − v̄|²/2 + εᵢ).
     pub thermal: f64,
 }
 
 impl SetMoments {
-    /// The moments of the particles `members` (indices into `velocity` and `internal`; an
-    /// empty `internal` means ε = 0), summed in the order given.
+    /// The moments of the particles `members` (indices into the `components`-component,
+    /// component-major `velocity` and into `internal`; an empty `internal` means ε = 0), summed
+    /// in the order given.
     pub fn of(
         members: impl Iterator<Item = usize> + Clone,
         velocity: &[f64],
+        components: usize,
         internal: &[f64],
     ) -> Self {
+        let n = velocity.len() / components;
         let mut count = 0;
-        let mut sum = 0.0;
+        let mut sum = [0.0; 3];
         for i in members.clone() {
             count += 1;
-            sum += velocity[i];
+            for (k, s) in sum.iter_mut().enumerate().take(components) {
+                *s += velocity[k * n + i];
+            }
         }
         if count == 0 {
             return Self::default();
         }
-        let mean_velocity = sum / count as f64;
+        let mean_velocity = sum.map(|s| s / count as f64);
         let mut thermal = 0.0;
         for i in members {
-            let dv = velocity[i] - mean_velocity;
-            thermal += 0.5 * dv * dv + internal.get(i).copied().unwrap_or(0.0);
+            let dv = velocity[i] - mean_velocity[0];
+            let mut kinetic = 0.5 * dv * dv;
+            for (k, mean) in mean_velocity.iter().enumerate().take(components).skip(1) {
+                let dv = velocity[k * n + i] - mean;
+                kinetic += 0.5 * dv * dv;
+            }
+            thermal += kinetic + internal.get(i).copied().unwrap_or(0.0);
         }
         Self {
             count,
@@ -66,8 +76,8 @@ impl SetMoments {
 /// The affine map of the module documentation from a sample to target moments.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MomentMatch {
-    target_mean: f64,
-    sample_mean: f64,
+    target_mean: [f64; 3],
+    sample_mean: [f64; 3],
     velocity_scale: f64,
     energy_scale: f64,
 }
@@ -80,7 +90,7 @@ impl MomentMatch {
         if target.count != sample.count
             || target.count == 0
             || !(sample.thermal > 0.0 && lambda.is_finite() && lambda >= 0.0)
-            || !target.mean_velocity.is_finite()
+            || !target.mean_velocity.iter().all(|u| u.is_finite())
         {
             return None;
         }
@@ -92,15 +102,19 @@ impl MomentMatch {
         })
     }
 
-    /// (velocity, internal energy) of one matched particle.
+    /// Velocity component k of one matched particle.
     #[inline]
-    pub fn apply(&self, velocity: f64, internal: f64) -> (f64, f64) {
-        (
-            self.target_mean + self.velocity_scale * (velocity - self.sample_mean),
-            self.energy_scale * internal,
-        )
+    pub fn velocity(&self, k: usize, velocity: f64) -> f64 {
+        self.target_mean[k] + self.velocity_scale * (velocity - self.sample_mean[k])
+    }
+
+    /// Internal energy of one matched particle.
+    #[inline]
+    pub fn internal(&self, internal: f64) -> f64 {
+        self.energy_scale * internal
     }
 }
+
 
 #[cfg(test)]
 mod tests {
@@ -113,12 +127,12 @@ mod tests {
         let new_v = [1.0, -0.5, 0.2, 0.7, -2.0];
         let new_e = [0.2, 0.2, 0.2, 0.2, 0.2];
         let all = 0..5;
-        let target = SetMoments::of(all.clone(), &old_v, &old_e);
-        let sample = SetMoments::of(all, &new_v, &new_e);
+        let target = SetMoments::of(all.clone(), &old_v, 1, &old_e);
+        let sample = SetMoments::of(all, &new_v, 1, &new_e);
         let map = MomentMatch::new(target, sample).unwrap();
         let (mut p, mut e, mut p0, mut e0) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..5 {
-            let (v, eps) = map.apply(new_v[i], new_e[i]);
+            let (v, eps) = (map.velocity(0, new_v[i]), map.internal(new_e[i]));
             p += v;
             e += 0.5 * v * v + eps;
             p0 += old_v[i];
@@ -131,10 +145,28 @@ mod tests {
     #[test]
     fn no_map_without_thermal_energy_in_the_sample() {
         let v = [1.0, 1.0];
-        let target = SetMoments::of(0..2, &[0.0, 2.0], &[]);
-        let sample = SetMoments::of(0..2, &v, &[]);
+        let target = SetMoments::of(0..2, &[0.0, 2.0], 1, &[]);
+        let sample = SetMoments::of(0..2, &v, 1, &[]);
         assert_eq!(sample.thermal, 0.0);
         assert!(MomentMatch::new(target, sample).is_none());
         assert!(MomentMatch::new(SetMoments::default(), SetMoments::default()).is_none());
+    }
+
+    /// Two components, stored component-major: every momentum component and the energy of
+    /// the target are reproduced to round-off.
+    #[test]
+    fn matching_in_two_components_conserves_each_momentum_component() {
+        let old = [0.3, -1.2, 2.5, 0.9, 0.1, -0.4, 0.7, 0.2, 1.1, -0.8];
+        let draw = [1.0, -0.5, 0.2, -2.0, 0.6, 0.3, -0.1, 0.9, -1.4, 0.5];
+        let (n, d) = (5, 2);
+        let target = SetMoments::of(0..n, &old, d, &[]);
+        let sample = SetMoments::of(0..n, &draw, d, &[]);
+        let map = MomentMatch::new(target, sample).unwrap();
+        let matched: Vec<f64> = (0..d * n).map(|j| map.velocity(j / n, draw[j])).collect();
+        let after = SetMoments::of(0..n, &matched, d, &[]);
+        for k in 0..d {
+            assert!((after.mean_velocity[k] - target.mean_velocity[k]).abs() < 4e-16);
+        }
+        assert!((after.thermal - target.thermal).abs() < 8e-16 * target.thermal);
     }
 }

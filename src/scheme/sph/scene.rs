@@ -207,6 +207,10 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             });
             (EquationOfState::IdealGas { gamma }, set)
         }
+        // Refused by the scene parser for every kind but kpm.
+        InitialCondition::ScalarRiemann { .. } => {
+            return Err(error("[initial.scalar_riemann] is a kpm (law = \"burgers\") scene"))
+        }
     };
     let gravity = match &scene.physics.gravity {
         Some(g) => Some(<[f64; D]>::try_from(g.as_slice()).map_err(|_| shape())?),

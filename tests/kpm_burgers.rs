@@ -80,14 +80,14 @@ fn projection_realises_the_burgers_flux_per_cell() {
 #[test]
 fn burgers_riemann_problems_converge_with_particle_number() {
     for (name, left, right, pins) in [
-        ("shock", 1.0, 0.0, [0.0, 0.0, 0.0]),
-        ("rarefaction", 0.2, 1.0, [0.0, 0.0, 0.0]),
+        ("shock", 1.0, 0.0, [1.0111000000000012e-1, 3.052500000000002e-2, 1.0763499999999968e-2]),
+        ("rarefaction", 0.2, 1.0, [8.514000000000001e-2, 2.6378799999999945e-2, 1.340532000000003e-2]),
     ] {
         let errors: Vec<f64> = [1_000, 10_000, 100_000]
             .into_iter()
             .map(|n| l1(n, left, right, Interpolation::Cells))
             .collect();
-        println!("Burgers {name}: L1(1e3, 1e4, 1e5) = {errors:.6e?}");
+        println!("Burgers {name}: L1(1e3, 1e4, 1e5) = {errors:?}");
         assert!(errors[1] < errors[0] && errors[2] < errors[1], "{name}: {errors:?}");
         for (measured, pin) in errors.iter().zip(pins) {
             assert!(

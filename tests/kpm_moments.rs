@@ -180,3 +180,160 @@ fn sampling_reproduces_the_moments_within_the_statistical_bound() {
         }
     }
 }
+
+/// The 1D nodes (w, weight) of a shape, for the standardised variable w = (v − u)/√T: the
+/// atoms of the three-delta shape, 3-point Gauss–Legendre on Kaniel's support (exact for the
+/// degree ≤ 5 integrands here), the trapezoidal rule with step 0.2 on ±10 for the Maxwellian
+/// (error of order e^{−2π²/h²}, far below round-off).
+fn nodes(shape: Equilibrium) -> Vec<(f64, f64)> {
+    match shape {
+        Equilibrium::ThreeDelta => shape.atoms().unwrap().to_vec(),
+        Equilibrium::Kaniel => {
+            let half = 3f64.sqrt();
+            let xi = (0.6f64).sqrt();
+            vec![
+                (-half * xi, 5.0 / 18.0),
+                (0.0, 8.0 / 18.0),
+                (half * xi, 5.0 / 18.0),
+            ]
+        }
+        Equilibrium::Maxwellian => (-50..=50)
+            .map(|k| {
+                let w = 0.2 * k as f64;
+                (w, 0.2 * shape.density(w).unwrap())
+            })
+            .collect(),
+    }
+}
+
+/// With d = 2 and 3 velocity components, the product equilibrium f = ρ Πₖ f*(wₖ)/√T with
+/// ε = KT/2 gives ∫(1, vₓ, |v|²/2 + ε) f = (ρ, ρu, E) and ∫vₓ(…) f = (ρu, ρu² + p, (E + p)u)
+/// for γ = (d + 2)/d (no internal energy: 2 and 5/3) and γ = 1.4 (K = 3 and 2), against
+/// `euler.rs`, by tensor-product quadrature of the shape itself; and the closed forms of
+/// `realisation.rs` agree.
+#[test]
+fn moments_in_two_and_three_velocity_components_reproduce_the_euler_state_and_flux() {
+    let states: [(f64, f64, f64); 3] = [(1.0, 0.0, 1.0), (0.125, 0.3, 0.8), (2.5, -1.7, 0.04)];
+    for d in [2usize, 3] {
+        for gamma in [(d as f64 + 2.0) / d as f64, 1.4] {
+            let gas = IdealGas::new(gamma);
+            for shape in Equilibrium::ALL {
+                let r = EulerRealisation::with_components(shape, gamma, d).unwrap();
+                assert!((r.gamma() - gamma).abs() < 1e-14);
+                let k = r.internal_dof;
+                let one = nodes(shape);
+                // The Maxwellian sums 101^d terms in plain order: their rounding, not the
+                // quadrature, sets the tolerance (measured 4e-13 at d = 3).
+                let tol = if shape == Equilibrium::Maxwellian {
+                    1e-11
+                } else {
+                    1e-14
+                };
+                for &(rho, u, t) in &states {
+                    let s = t.sqrt();
+                    let (mut phi, mut flux) = ([0.0f64; 3], [0.0f64; 3]);
+                    let count = one.len().pow(d as u32);
+                    for index in 0..count {
+                        let (mut weight, mut v2, mut vx) = (rho, 0.0, 0.0);
+                        let mut rest = index;
+                        for c in 0..d {
+                            let (w, a) = one[rest % one.len()];
+                            rest /= one.len();
+                            weight *= a;
+                            let v = if c == 0 { u + s * w } else { s * w };
+                            if c == 0 {
+                                vx = v;
+                            }
+                            v2 += v * v;
+                        }
+                        let energy = 0.5 * v2 + 0.5 * k * t;
+                        let g = [1.0, vx, energy];
+                        for c in 0..3 {
+                            phi[c] += weight * g[c];
+                            flux[c] += weight * vx * g[c];
+                        }
+                    }
+                    let w = Primitive {
+                        rho,
+                        velocity: [u],
+                        p: rho * t,
+                    };
+                    let q = gas.to_conserved(&w);
+                    let f = gas.normal_flux(&w, &[1.0]);
+                    let expected = [q.rho, q.momentum[0], q.energy];
+                    let expected_flux = [f.rho, f.momentum[0], f.energy];
+                    let scale = q.energy.abs() + f.energy.abs() + rho;
+                    let (cf, ff) = (r.conserved(rho, u, t), r.flux(rho, u, t));
+                    for c in 0..3 {
+                        let label = format!("{shape} d={d} γ={gamma} state ({rho}, {u}, {t}) [{c}]");
+                        assert!(close(phi[c], expected[c], scale, tol), "{label} Φ {} vs {}", phi[c], expected[c]);
+                        assert!(close(flux[c], expected_flux[c], scale, tol), "{label} F {} vs {}", flux[c], expected_flux[c]);
+                        assert!(close(cf[c], expected[c], scale, 4e-15), "{label} closed-form Φ");
+                        assert!(close(ff[c], expected_flux[c], scale, 4e-15), "{label} closed-form F");
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A projection with d = 2 and 3 conserves every momentum component and the energy to
+/// round-off, and its sample temperature per component is T within the statistical bound:
+/// each component's sample variance of N draws has standard error T √((m₄ − 1)/N).
+#[test]
+fn projection_in_several_velocity_components_is_isotropic_and_conservative() {
+    use pmol::scheme::kpm::{Collisions, Interpolation, KpmBoundary, KpmConfig, KpmScheme};
+    use pmol::scheme::Scheme;
+    use pmol_integrators::SemiDiscreteSystem;
+    for d in [2usize, 3] {
+        for shape in Equilibrium::ALL {
+            let n = 50_000;
+            let config = KpmConfig {
+                lo: 0.0,
+                hi: 1.0,
+                resolution: 10,
+                particles: n,
+                gamma: 1.4,
+                velocity_components: d,
+                equilibrium: shape,
+                collisions: Collisions::Projection,
+                interpolation: Interpolation::Cells,
+                boundary: KpmBoundary::Periodic,
+                seed: 4,
+            };
+            let rest = |_| Primitive {
+                rho: 1.0,
+                velocity: [0.5],
+                p: 0.8,
+            };
+            let (mut scheme, mut x) = KpmScheme::new(config, rest).unwrap();
+            assert_eq!(x.len(), (2 + d) * n, "positions, d velocities, internal energies");
+            let before = scheme.totals(&x);
+            scheme.after_step(0.0, 1e-3, &mut x).unwrap();
+            let after = scheme.totals(&x);
+            // Round-off of sums over 5·10⁴ particles: n·ε/10 ≈ 1e-12 (as in tests/kpm_scheme.rs).
+            for c in 0..3 {
+                assert!((after.momentum[c] - before.momentum[c]).abs() < 1e-12 * before.energy);
+            }
+            assert!(
+                (after.energy - before.energy).abs() < 1e-12 * before.energy,
+                "{shape} d={d}: energy {} vs {}",
+                after.energy,
+                before.energy
+            );
+            // T = p/ρ = 0.8 in every component; the energy is (d + K)/2 T = 2.5 T per unit mass
+            // for γ = 1.4.
+            let t = 0.8;
+            let bound = 4.0 * t * ((shape.moment(4) - 1.0) / n as f64).sqrt();
+            for c in 0..d {
+                let v = &x[(1 + c) * n..(2 + c) * n];
+                let mean = v.iter().sum::<f64>() / n as f64;
+                let var = v.iter().map(|w| (w - mean).powi(2)).sum::<f64>() / n as f64;
+                assert!((var - t).abs() < bound, "{shape} d={d} component {c}: T = {var}, bound {bound}");
+            }
+            // Rounding of the sums over 5·10⁴ particles (measured 1.5e-12).
+            let energy_per_mass = after.energy / after.mass - 0.5 * 0.25;
+            assert!((energy_per_mass - 2.5 * t).abs() < 1e-11, "{shape} d={d}: {energy_per_mass}");
+        }
+    }
+}

@@ -35,15 +35,25 @@ fn config(collisions: Collisions, gamma: f64, velocity_components: usize) -> Kpm
 
 fn sod(x: f64) -> Primitive<1> {
     if x < 0.5 {
-        Primitive { rho: 1.0, velocity: [0.0], p: 1.0 }
+        Primitive {
+            rho: 1.0,
+            velocity: [0.0],
+            p: 1.0,
+        }
     } else {
-        Primitive { rho: 0.125, velocity: [0.0], p: 0.1 }
+        Primitive {
+            rho: 0.125,
+            velocity: [0.0],
+            p: 0.1,
+        }
     }
 }
 
 fn particle_moves(c: &mut Criterion) {
     let mut group = c.benchmark_group("kpm_1e5_particles");
-    group.sample_size(10).measurement_time(Duration::from_secs(3));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3));
     group.throughput(Throughput::Elements(PARTICLES as u64));
     let (mut scheme, mut x) = KpmScheme::new(config(Collisions::Projection, 1.4, 1), sod).unwrap();
     let mut dxdt = vec![0.0; x.len()];
@@ -58,8 +68,15 @@ fn particle_moves(c: &mut Criterion) {
         })
     });
 
-    let dsmc = Collisions::Dsmc { knudsen: 0.01, molecule: Molecule::HardSphere };
-    let uniform = |_| Primitive { rho: 1.0, velocity: [0.0], p: 1.0 };
+    let dsmc = Collisions::Dsmc {
+        knudsen: 0.01,
+        molecule: Molecule::HardSphere,
+    };
+    let uniform = |_| Primitive {
+        rho: 1.0,
+        velocity: [0.0],
+        p: 1.0,
+    };
     let (mut scheme, mut x) = KpmScheme::new(config(dsmc, 5.0 / 3.0, 3), uniform).unwrap();
     // ν = c̄/ε = 160 at ρ = T = 1: dt = 1/160 gives one collision per particle per step.
     let dt = 1.0 / 160.0;

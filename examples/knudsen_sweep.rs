@@ -16,12 +16,12 @@
 
 use std::path::{Path, PathBuf};
 
+use plotters::prelude::*;
 use pmol::euler::{IdealGas, Primitive};
 use pmol::exact::riemann::RiemannProblem;
 use pmol::scene::Scene;
 use pmol::scheme::kpm::free_molecular::FreeMolecularRiemann;
 use pmol_integrators::{run, RunConfig};
-use plotters::prelude::*;
 
 const BGK: &str = include_str!("../scenes/sod_kpm_bgk.toml");
 const FREE_MOLECULAR: &str = include_str!("../scenes/sod_kpm_free_molecular.toml");
@@ -75,7 +75,10 @@ where
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption("Sod, kpm with BGK: from free molecular (ε = 10) to Euler (ε = 1e-4), t = 0.2", ("sans-serif", 20))
+        .caption(
+            "Sod, kpm with BGK: from free molecular (ε = 10) to Euler (ε = 1e-4), t = 0.2",
+            ("sans-serif", 20),
+        )
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
@@ -97,7 +100,9 @@ where
             ))
             .map_err(e)?
             .label(p.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
     }
     for (name, exact, style) in [
         ("exact Euler", euler, BLACK.stroke_width(3)),
@@ -126,7 +131,11 @@ fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let force = args.iter().any(|a| a == "--force");
     let positional: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
-    let dir = PathBuf::from(positional.first().map_or("out/knudsen_sweep", |s| s.as_str()));
+    let dir = PathBuf::from(
+        positional
+            .first()
+            .map_or("out/knudsen_sweep", |s| s.as_str()),
+    );
     let particles: usize = positional
         .get(1)
         .map_or(Ok(100_000), |s| s.parse())
@@ -140,15 +149,30 @@ fn main() -> Result<(), String> {
     }
     profiles.push(run_one("projection", None, particles)?);
 
-    let left = Primitive { rho: 1.0, velocity: [0.0], p: 1.0 };
-    let right = Primitive { rho: 0.125, velocity: [0.0], p: 0.1 };
+    let left = Primitive {
+        rho: 1.0,
+        velocity: [0.0],
+        p: 1.0,
+    };
+    let right = Primitive {
+        rho: 0.125,
+        velocity: [0.0],
+        p: 0.1,
+    };
     let solution = RiemannProblem::new(left, right, IdealGas::new(1.4))
         .solve()
         .map_err(|e| e.to_string())?;
-    let free = FreeMolecularRiemann { x0: 0.5, left, right };
+    let free = FreeMolecularRiemann {
+        x0: 0.5,
+        left,
+        right,
+    };
     let (t, x) = (0.2, profiles[0].x.clone());
     let dx = x[1] - x[0];
-    let euler: Vec<f64> = x.iter().map(|&xc| solution.sample((xc - 0.5) / t).rho).collect();
+    let euler: Vec<f64> = x
+        .iter()
+        .map(|&xc| solution.sample((xc - 0.5) / t).rho)
+        .collect();
     let free_rho: Vec<f64> = x
         .iter()
         .map(|&xc| free.cell_average(xc - 0.5 * dx, xc + 0.5 * dx, t))
@@ -160,7 +184,10 @@ fn main() -> Result<(), String> {
     let mut table = String::from("run,knudsen,l1_vs_euler,l1_vs_free_molecular\n");
     for p in &profiles {
         let (a, b) = (l1(&p.rho, &euler), l1(&p.rho, &free_rho));
-        println!("{:>12}: L1 vs Euler {a:.3e}, vs free molecular {b:.3e}", p.label);
+        println!(
+            "{:>12}: L1 vs Euler {a:.3e}, vs free molecular {b:.3e}",
+            p.label
+        );
         table.push_str(&format!(
             "{},{},{a:e},{b:e}\n",
             p.label,
@@ -186,7 +213,8 @@ fn main() -> Result<(), String> {
     write("knudsen_profiles.csv", &csv)?;
 
     // DejaVu Sans from the `dejavu` crate, as `pmol::study::plot` registers it.
-    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    let _ =
+        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
     let shown: Vec<Profile> = profiles
         .into_iter()
         .filter(|p| p.knudsen.is_some())

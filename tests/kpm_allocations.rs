@@ -1,6 +1,6 @@
 //! The kinetic particle method's free-streaming right-hand side allocates nothing, and the
-//! projection (the `after_step` operator) allocates nothing once its buffers have the size of
-//! the problem (checked on a one-thread rayon pool, where rayon itself does not allocate).
+//! collision step (the `after_step` operator: BGK projection, in 1 and 3 velocity components,
+//! or DSMC) allocates nothing once its buffers have the size of the problem (checked on a one-thread rayon pool, where rayon itself does not allocate).
 
 use pmol::euler::Primitive;
 use pmol::kernel::KernelKind;
@@ -22,19 +22,26 @@ fn kpm_rhs_and_projection_do_not_allocate_after_warm_up() {
         .num_threads(1)
         .build()
         .unwrap();
-    for interpolation in [
-        Interpolation::Cells,
-        Interpolation::Kernel(KernelKind::CubicSpline),
+    let bgk = Collisions::Bgk { knudsen: 1e-3 };
+    let dsmc = Collisions::Dsmc {
+        knudsen: 1e-2,
+        molecule: pmol::scheme::kpm::dsmc::Molecule::HardSphere,
+    };
+    for (interpolation, collisions, gamma, velocity_components) in [
+        (Interpolation::Cells, bgk, 1.4, 1),
+        (Interpolation::Kernel(KernelKind::CubicSpline), bgk, 1.4, 1),
+        (Interpolation::Kernel(KernelKind::CubicSpline), bgk, 1.4, 3),
+        (Interpolation::Cells, dsmc, 5.0 / 3.0, 3),
     ] {
         let config = KpmConfig {
             lo: 0.0,
             hi: 1.0,
             resolution: 50,
             particles: 5_000,
-            gamma: 1.4,
-            velocity_components: 1,
+            gamma,
+            velocity_components,
             equilibrium: Equilibrium::Maxwellian,
-            collisions: Collisions::Bgk { knudsen: 1e-3 },
+            collisions,
             interpolation,
             boundary: KpmBoundary::Periodic,
             seed: 3,
@@ -58,7 +65,13 @@ fn kpm_rhs_and_projection_do_not_allocate_after_warm_up() {
                 }
                 scheme.after_step(step as f64 * 1e-3, 1e-3, &mut x).unwrap();
             }
-            assert_eq!(allocations() - before, 0, "{}", interpolation.name());
+            assert_eq!(
+                allocations() - before,
+                0,
+                "{} {} d = {velocity_components}",
+                interpolation.name(),
+                collisions.name()
+            );
         });
     }
 }

@@ -32,7 +32,12 @@ fn l1(particles: usize, left: f64, right: f64, interpolation: Interpolation) -> 
     let riemann = |x: f64| if x < X0 { left } else { right };
     let (mut scheme, mut x) = BurgersKpm::new(config(particles, interpolation), riemann).unwrap();
     let total = scheme.totals(&x).mass;
-    let cfg = RunConfig::new(Method::ModifiedEuler, StepControl::Cfl { courant: 1.0 }, 0.0, T_END);
+    let cfg = RunConfig::new(
+        Method::ModifiedEuler,
+        StepControl::Cfl { courant: 1.0 },
+        0.0,
+        T_END,
+    );
     run(&mut scheme, &mut x, &cfg, &mut ()).unwrap();
     assert_eq!(scheme.totals(&x).mass, total);
     let fields = scheme.fields(&x);
@@ -80,15 +85,36 @@ fn projection_realises_the_burgers_flux_per_cell() {
 #[test]
 fn burgers_riemann_problems_converge_with_particle_number() {
     for (name, left, right, pins) in [
-        ("shock", 1.0, 0.0, [1.0111000000000012e-1, 3.052500000000002e-2, 1.0763499999999968e-2]),
-        ("rarefaction", 0.2, 1.0, [8.514000000000001e-2, 2.6378799999999945e-2, 1.340532000000003e-2]),
+        (
+            "shock",
+            1.0,
+            0.0,
+            [
+                1.0111000000000012e-1,
+                3.052500000000002e-2,
+                1.0763499999999968e-2,
+            ],
+        ),
+        (
+            "rarefaction",
+            0.2,
+            1.0,
+            [
+                8.514000000000001e-2,
+                2.6378799999999945e-2,
+                1.340532000000003e-2,
+            ],
+        ),
     ] {
         let errors: Vec<f64> = [1_000, 10_000, 100_000]
             .into_iter()
             .map(|n| l1(n, left, right, Interpolation::Cells))
             .collect();
         println!("Burgers {name}: L1(1e3, 1e4, 1e5) = {errors:?}");
-        assert!(errors[1] < errors[0] && errors[2] < errors[1], "{name}: {errors:?}");
+        assert!(
+            errors[1] < errors[0] && errors[2] < errors[1],
+            "{name}: {errors:?}"
+        );
         for (measured, pin) in errors.iter().zip(pins) {
             assert!(
                 (measured - pin).abs() <= 1e-9 * pin,
@@ -115,7 +141,14 @@ fn burgers_scene_builds_and_refuses_gas_keys() {
         ("initial.scalar_riemann.left=-1.0", "u ≥ 0"),
     ] {
         let scene = Scene::load(&path, &[set.to_string()]).unwrap();
-        let error = scene.build().err().map(|e| e.to_string()).unwrap_or_default();
-        assert!(error.contains(message), "{set}: '{error}' lacks '{message}'");
+        let error = scene
+            .build()
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(
+            error.contains(message),
+            "{set}: '{error}' lacks '{message}'"
+        );
     }
 }

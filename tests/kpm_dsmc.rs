@@ -66,7 +66,10 @@ fn dsmc_step_conserves_mass_momentum_and_energy_to_round_off() {
             let after_step = scheme.after_step(0.0, 0.02, &mut x).unwrap();
             assert!(after_step.state_modified);
             let collisions = scheme.dsmc_totals().collisions;
-            assert!(collisions > 1000, "{d} {molecule:?}: {collisions} collisions");
+            assert!(
+                collisions > 1000,
+                "{d} {molecule:?}: {collisions} collisions"
+            );
             let after = scheme.totals(&x);
             let scale = before.energy;
             assert!((after.mass - before.mass).abs() < 1e-14 * before.mass);
@@ -162,7 +165,10 @@ fn maxwell_molecules_relax_temperature_anisotropy_at_half_the_collision_frequenc
     let molecule = Molecule::VariableHardSphere { omega: 1.0 };
     let c = homogeneous(particles, 10, 3, knudsen, molecule);
     let (mut scheme, mut x) = KpmScheme::new(c, |_| REST).unwrap();
-    assert!((CollisionRate::new(knudsen, molecule, 3).equilibrium_frequency(1.0, 1.0) - 1.0).abs() < 1e-14);
+    assert!(
+        (CollisionRate::new(knudsen, molecule, 3).equilibrium_frequency(1.0, 1.0) - 1.0).abs()
+            < 1e-14
+    );
     let n = particles;
     for v in &mut x[n..2 * n] {
         *v *= 2f64.sqrt();
@@ -181,7 +187,12 @@ fn maxwell_molecules_relax_temperature_anisotropy_at_half_the_collision_frequenc
     let t0 = temperatures(&x);
     let initial = anisotropy(t0);
     let t_end = 2.0;
-    let cfg = RunConfig::new(Method::ModifiedEuler, StepControl::Cfl { courant: 1.0 }, 0.0, t_end);
+    let cfg = RunConfig::new(
+        Method::ModifiedEuler,
+        StepControl::Cfl { courant: 1.0 },
+        0.0,
+        t_end,
+    );
     run(&mut scheme, &mut x, &cfg, &mut ()).unwrap();
     let t1 = temperatures(&x);
     let measured = anisotropy(t1);
@@ -229,7 +240,12 @@ fn dsmc_same_seed_same_bits_on_one_and_two_threads() {
             .unwrap();
         pool.install(|| {
             let (mut scheme, mut x) = KpmScheme::new(config, sod).unwrap();
-            let cfg = RunConfig::new(Method::ModifiedEuler, StepControl::Cfl { courant: 1.0 }, 0.0, 0.05);
+            let cfg = RunConfig::new(
+                Method::ModifiedEuler,
+                StepControl::Cfl { courant: 1.0 },
+                0.0,
+                0.05,
+            );
             run(&mut scheme, &mut x, &cfg, &mut ()).unwrap();
             (x, scheme.dsmc_totals())
         })
@@ -238,7 +254,10 @@ fn dsmc_same_seed_same_bits_on_one_and_two_threads() {
     assert!(one.1.collisions > 10_000, "{:?}", one.1);
     assert_eq!(one.1, two.1);
     assert!(
-        one.0.iter().zip(&two.0).all(|(a, b)| a.to_bits() == b.to_bits()),
+        one.0
+            .iter()
+            .zip(&two.0)
+            .all(|(a, b)| a.to_bits() == b.to_bits()),
         "results differ between 1 and 2 threads"
     );
 }

@@ -23,7 +23,12 @@ const RIGHT: Primitive<1> = Primitive {
 };
 
 /// (L1 against Euler, L1 against free molecular) of Sod at t = 0.2, 100 cells per unit length.
-fn distances(particles: usize, gamma: f64, velocity_components: usize, collisions: Collisions) -> (f64, f64) {
+fn distances(
+    particles: usize,
+    gamma: f64,
+    velocity_components: usize,
+    collisions: Collisions,
+) -> (f64, f64) {
     let config = KpmConfig {
         lo: 0.0,
         hi: 1.0,
@@ -40,7 +45,12 @@ fn distances(particles: usize, gamma: f64, velocity_components: usize, collision
     let sod = |x: f64| if x < 0.5 { LEFT } else { RIGHT };
     let (mut scheme, mut x) = KpmScheme::new(config, sod).unwrap();
     let t = 0.2;
-    let cfg = RunConfig::new(Method::ModifiedEuler, StepControl::Cfl { courant: 1.0 }, 0.0, t);
+    let cfg = RunConfig::new(
+        Method::ModifiedEuler,
+        StepControl::Cfl { courant: 1.0 },
+        0.0,
+        t,
+    );
     run(&mut scheme, &mut x, &cfg, &mut ()).unwrap();
     let euler = RiemannProblem::new(LEFT, RIGHT, IdealGas::new(gamma))
         .solve()
@@ -86,7 +96,12 @@ fn assert_monotone(label: &str, sweep: &[(f64, (f64, f64))]) {
 fn bgk_sweep_moves_from_free_molecular_to_euler() {
     let sweep: Vec<(f64, (f64, f64))> = [1.0, 1e-2, 1e-4]
         .into_iter()
-        .map(|k| (k, distances(100_000, 1.4, 1, Collisions::Bgk { knudsen: k })))
+        .map(|k| {
+            (
+                k,
+                distances(100_000, 1.4, 1, Collisions::Bgk { knudsen: k }),
+            )
+        })
         .collect();
     println!("BGK sweep (ε, L1 to Euler, L1 to free molecular): {sweep:?}");
     assert_monotone("bgk", &sweep);

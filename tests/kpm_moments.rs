@@ -265,11 +265,28 @@ fn moments_in_two_and_three_velocity_components_reproduce_the_euler_state_and_fl
                     let scale = q.energy.abs() + f.energy.abs() + rho;
                     let (cf, ff) = (r.conserved(rho, u, t), r.flux(rho, u, t));
                     for c in 0..3 {
-                        let label = format!("{shape} d={d} γ={gamma} state ({rho}, {u}, {t}) [{c}]");
-                        assert!(close(phi[c], expected[c], scale, tol), "{label} Φ {} vs {}", phi[c], expected[c]);
-                        assert!(close(flux[c], expected_flux[c], scale, tol), "{label} F {} vs {}", flux[c], expected_flux[c]);
-                        assert!(close(cf[c], expected[c], scale, 4e-15), "{label} closed-form Φ");
-                        assert!(close(ff[c], expected_flux[c], scale, 4e-15), "{label} closed-form F");
+                        let label =
+                            format!("{shape} d={d} γ={gamma} state ({rho}, {u}, {t}) [{c}]");
+                        assert!(
+                            close(phi[c], expected[c], scale, tol),
+                            "{label} Φ {} vs {}",
+                            phi[c],
+                            expected[c]
+                        );
+                        assert!(
+                            close(flux[c], expected_flux[c], scale, tol),
+                            "{label} F {} vs {}",
+                            flux[c],
+                            expected_flux[c]
+                        );
+                        assert!(
+                            close(cf[c], expected[c], scale, 4e-15),
+                            "{label} closed-form Φ"
+                        );
+                        assert!(
+                            close(ff[c], expected_flux[c], scale, 4e-15),
+                            "{label} closed-form F"
+                        );
                     }
                 }
             }
@@ -307,7 +324,11 @@ fn projection_in_several_velocity_components_is_isotropic_and_conservative() {
                 p: 0.8,
             };
             let (mut scheme, mut x) = KpmScheme::new(config, rest).unwrap();
-            assert_eq!(x.len(), (2 + d) * n, "positions, d velocities, internal energies");
+            assert_eq!(
+                x.len(),
+                (2 + d) * n,
+                "positions, d velocities, internal energies"
+            );
             let before = scheme.totals(&x);
             scheme.after_step(0.0, 1e-3, &mut x).unwrap();
             let after = scheme.totals(&x);
@@ -329,11 +350,17 @@ fn projection_in_several_velocity_components_is_isotropic_and_conservative() {
                 let v = &x[(1 + c) * n..(2 + c) * n];
                 let mean = v.iter().sum::<f64>() / n as f64;
                 let var = v.iter().map(|w| (w - mean).powi(2)).sum::<f64>() / n as f64;
-                assert!((var - t).abs() < bound, "{shape} d={d} component {c}: T = {var}, bound {bound}");
+                assert!(
+                    (var - t).abs() < bound,
+                    "{shape} d={d} component {c}: T = {var}, bound {bound}"
+                );
             }
             // Rounding of the sums over 5·10⁴ particles (measured 1.5e-12).
             let energy_per_mass = after.energy / after.mass - 0.5 * 0.25;
-            assert!((energy_per_mass - 2.5 * t).abs() < 1e-11, "{shape} d={d}: {energy_per_mass}");
+            assert!(
+                (energy_per_mass - 2.5 * t).abs() < 1e-11,
+                "{shape} d={d}: {energy_per_mass}"
+            );
         }
     }
 }

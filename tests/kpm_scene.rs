@@ -108,3 +108,51 @@ fn inconsistent_kpm_scenes_are_refused_by_name() {
         );
     }
 }
+
+/// `scheme.particle_dumps = true`: the scheme returns one CSV row per particle (x, the velocity
+/// components, the internal energy when K > 0, the weight), `pmol run` writes
+/// particles_final.csv and refuses to write into the non-empty folder again without --force.
+#[test]
+fn particle_dumps_on_request_and_never_over_existing_output() {
+    let (scheme, x) =
+        build(&["scheme.particle_dumps=true", "scheme.velocity_components=2"]).unwrap();
+    let dump = scheme.particle_dump(&x).unwrap();
+    let mut lines = dump.lines();
+    assert_eq!(lines.next(), Some("x,v_x,v_y,internal_energy,weight"));
+    assert_eq!(lines.clone().count(), 5000);
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(first[0], x[0]);
+    assert_eq!(first[1], x[5000]);
+    assert_eq!(first[2], x[10000]);
+    let (plain, x) = build(&[]).unwrap();
+    assert!(plain.particle_dump(&x).is_none());
+
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("dump.toml");
+    std::fs::write(
+        &scene,
+        SOD.replace(
+            "particles = 5000",
+            "particles = 2000\nparticle_dumps = true",
+        )
+        .replace("t_end = 0.2", "t_end = 0.02"),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let args = pmol::cli::run::RunArgs {
+        scene: scene.clone(),
+        set: Vec::new(),
+        out: Some(out.clone()),
+        force: false,
+    };
+    pmol::cli::run::run(&args).unwrap();
+    let text = std::fs::read_to_string(out.join("particles_final.csv")).unwrap();
+    assert_eq!(text.lines().count(), 2001);
+    let again = pmol::cli::run::run(&args).unwrap_err();
+    assert!(again.contains("--force"), "{again}");
+}

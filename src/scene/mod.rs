@@ -487,7 +487,10 @@ fn parse_initial(path: &Path, file: &SceneFile, d: usize) -> Result<InitialCondi
             ));
         }
         if ![r.x0, r.left, r.right].iter().all(|v| v.is_finite()) {
-            return Err(invalid(path, "initial.scalar_riemann values must be finite"));
+            return Err(invalid(
+                path,
+                "initial.scalar_riemann values must be finite",
+            ));
         }
         return Ok(InitialCondition::ScalarRiemann {
             x0: r.x0,

@@ -63,11 +63,20 @@ pub struct BurgersConfig {
 /// A configuration or initial condition the Burgers scheme cannot run.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BurgersError {
-    InvalidInterval { lo: f64, hi: f64 },
+    InvalidInterval {
+        lo: f64,
+        hi: f64,
+    },
     NoCells,
-    ParticleCount { particles: usize, cells: usize },
+    ParticleCount {
+        particles: usize,
+        cells: usize,
+    },
     /// u < 0 (or not finite) somewhere: the particles carry positive weights.
-    NegativeValue { position: f64, value: f64 },
+    NegativeValue {
+        position: f64,
+        value: f64,
+    },
     /// u = 0 everywhere: no particle can carry it.
     NothingToCarry,
 }
@@ -199,7 +208,14 @@ impl BurgersKpm {
     }
 
     /// u at the cell centres: w·(members)/Δx, or Σ w W(x_c − xᵢ, Δx) with the kernel.
-    fn interpolate(grid: &CellGrid, bins: &Bins, interpolation: Interpolation, weight: f64, position: &[f64], out: &mut Vec<f64>) {
+    fn interpolate(
+        grid: &CellGrid,
+        bins: &Bins,
+        interpolation: Interpolation,
+        weight: f64,
+        position: &[f64],
+        out: &mut Vec<f64>,
+    ) {
         out.resize(grid.cells, 0.0);
         out.par_iter_mut().enumerate().for_each(|(c, u)| {
             *u = match interpolation {
@@ -261,7 +277,8 @@ impl BurgersKpm {
             *v = if (rank + start) % 2 == 0 {
                 0.0
             } else if by_position {
-                let s = ((position[i] - grid.lo) / grid.spacing - 0.5).clamp(0.0, (grid.cells - 1) as f64);
+                let s = ((position[i] - grid.lo) / grid.spacing - 0.5)
+                    .clamp(0.0, (grid.cells - 1) as f64);
                 let a = (s.floor() as usize).min(grid.cells - 1);
                 let b = (a + 1).min(grid.cells - 1);
                 let t = s - a as f64;
@@ -334,7 +351,14 @@ impl Scheme for BurgersKpm {
         let mut bins = Bins::default();
         bins.rebuild(&self.grid, &x[..n]);
         let mut values = Vec::new();
-        Self::interpolate(&self.grid, &bins, self.config.interpolation, self.weight, &x[..n], &mut values);
+        Self::interpolate(
+            &self.grid,
+            &bins,
+            self.config.interpolation,
+            self.weight,
+            &x[..n],
+            &mut values,
+        );
         let range = self.domain_cells.clone();
         Fields {
             dimension: 1,

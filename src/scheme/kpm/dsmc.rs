@@ -110,8 +110,7 @@ pub fn gamma_function(x: f64) -> f64 {
     ];
     if x < 0.5 {
         // Reflection Γ(x)Γ(1 − x) = π / sin(πx).
-        return std::f64::consts::PI
-            / ((std::f64::consts::PI * x).sin() * gamma_function(1.0 - x));
+        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma_function(1.0 - x));
     }
     let x = x - 1.0;
     let mut sum = COEFFICIENTS[0];
@@ -262,7 +261,8 @@ impl CellStep {
             return DsmcStep::default();
         }
         let a = self.rate.molecule.speed_exponent();
-        let expected = 0.5 * (n * (n - 1)) as f64
+        let expected = 0.5
+            * (n * (n - 1)) as f64
             * self.density_per_particle
             * self.rate.pair_rate(g_max)
             * self.dt;

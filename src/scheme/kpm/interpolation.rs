@@ -296,8 +296,7 @@ pub fn kernel_fields(
             if mass > 0.0 {
                 *u = momentum / mass;
                 *u_transverse = transverse_momentum.map(|p| p / mass);
-                let transverse_kinetic: f64 =
-                    u_transverse.iter().map(|uk| 0.5 * uk * uk).sum();
+                let transverse_kinetic: f64 = u_transverse.iter().map(|uk| 0.5 * uk * uk).sum();
                 let thermal = if components > 1 {
                     energy / mass - 0.5 * *u * *u - transverse_kinetic
                 } else {

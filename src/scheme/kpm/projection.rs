@@ -179,7 +179,11 @@ impl Projection {
                         return;
                     }
                     let (c, u_x, e) = local(i);
-                    let u = if k == 0 { u_x } else { fields.mean_velocity(c, k) };
+                    let u = if k == 0 {
+                        u_x
+                    } else {
+                        fields.mean_velocity(c, k)
+                    };
                     *v = draw_component(ctx, shape, step, i, k, u, e);
                 });
             });

@@ -199,15 +199,17 @@ mod tests {
     #[test]
     fn velocity_space_sets_the_largest_gamma() {
         let k = |g, d| {
-            EulerRealisation::with_components(Equilibrium::Maxwellian, g, d)
-                .map(|r| r.internal_dof)
+            EulerRealisation::with_components(Equilibrium::Maxwellian, g, d).map(|r| r.internal_dof)
         };
         assert_eq!(k(2.0, 2), Ok(0.0));
         assert!((k(1.4, 2).unwrap() - 3.0).abs() < 1e-14);
         assert_eq!(k(5.0 / 3.0, 3), Ok(0.0));
         assert!((k(1.4, 3).unwrap() - 2.0).abs() < 1e-14);
         let refused = k(1.8, 3).unwrap_err();
-        assert!(refused.to_string().contains("(d + 2)/d = 1.666"), "{refused}");
+        assert!(
+            refused.to_string().contains("(d + 2)/d = 1.666"),
+            "{refused}"
+        );
         assert!(k(1.4, 4).unwrap_err().to_string().contains("1, 2 or 3"));
         let r = EulerRealisation::with_components(Equilibrium::Kaniel, 1.4, 3).unwrap();
         assert!((r.gamma() - 1.4).abs() < 1e-14);

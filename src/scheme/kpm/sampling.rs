@@ -115,7 +115,6 @@ impl MomentMatch {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -88,26 +88,28 @@ pub fn build_from_scene(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), Sc
 /// `scheme.interpolation` and `scheme.kernel`.
 fn interpolation_of(scene: &Scene) -> Result<Interpolation, SceneError> {
     let options = &scene.scheme_options;
-    Ok(match (
-        options.interpolation.as_deref().unwrap_or("cells"),
-        &options.kernel,
-    ) {
-        ("cells", None) => Interpolation::Cells,
-        ("cells", Some(_)) => {
-            return Err(error(
-                "scheme.kernel applies to interpolation = \"kernel\" only",
-            ))
-        }
-        ("kernel", kernel) => Interpolation::Kernel(
-            KernelKind::from_name(kernel.as_deref().unwrap_or("cubic_spline"))
-                .map_err(|e| error(format!("scheme.kernel: {e}")))?,
-        ),
-        (other, _) => {
-            return Err(error(format!(
-                "scheme.interpolation: unknown '{other}'; expected one of: cells, kernel"
-            )))
-        }
-    })
+    Ok(
+        match (
+            options.interpolation.as_deref().unwrap_or("cells"),
+            &options.kernel,
+        ) {
+            ("cells", None) => Interpolation::Cells,
+            ("cells", Some(_)) => {
+                return Err(error(
+                    "scheme.kernel applies to interpolation = \"kernel\" only",
+                ))
+            }
+            ("kernel", kernel) => Interpolation::Kernel(
+                KernelKind::from_name(kernel.as_deref().unwrap_or("cubic_spline"))
+                    .map_err(|e| error(format!("scheme.kernel: {e}")))?,
+            ),
+            (other, _) => {
+                return Err(error(format!(
+                    "scheme.interpolation: unknown '{other}'; expected one of: cells, kernel"
+                )))
+            }
+        },
+    )
 }
 
 /// The ends: periodic, wall, or transmissive with buffers wide enough for t_end·`speed` at
@@ -139,9 +141,15 @@ fn build_burgers(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), SceneErro
         ("scheme.equilibrium", options.equilibrium.is_some()),
         (
             "scheme.collisions",
-            options.collisions.as_deref().is_some_and(|c| c != "projection"),
+            options
+                .collisions
+                .as_deref()
+                .is_some_and(|c| c != "projection"),
         ),
-        ("scheme.velocity_components", options.velocity_components.is_some()),
+        (
+            "scheme.velocity_components",
+            options.velocity_components.is_some(),
+        ),
         ("scheme.molecule", options.molecule.is_some()),
         ("scheme.omega", options.omega.is_some()),
         ("physics.knudsen", scene.knudsen.is_some()),
@@ -168,8 +176,8 @@ fn build_burgers(scene: &Scene) -> Result<(Box<dyn Scheme>, Vec<f64>), SceneErro
         boundary,
         seed: scene.seed.unwrap_or(0),
     };
-    let (scheme, x) = BurgersKpm::new(config, |x| scene.initial.scalar(x).unwrap_or(0.0))
-        .map_err(error)?;
+    let (scheme, x) =
+        BurgersKpm::new(config, |x| scene.initial.scalar(x).unwrap_or(0.0)).map_err(error)?;
     let scheme = scheme.with_particle_dumps(options.particle_dumps.unwrap_or(false));
     Ok((Box::new(scheme), x))
 }

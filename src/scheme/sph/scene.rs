@@ -209,7 +209,9 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
         }
         // Refused by the scene parser for every kind but kpm.
         InitialCondition::ScalarRiemann { .. } => {
-            return Err(error("[initial.scalar_riemann] is a kpm (law = \"burgers\") scene"))
+            return Err(error(
+                "[initial.scalar_riemann] is a kpm (law = \"burgers\") scene",
+            ))
         }
     };
     let gravity = match &scene.physics.gravity {

@@ -274,7 +274,7 @@ impl BurgersKpm {
             let rank = members.partition_point(|&j| (j as usize) < i);
             debug_assert!(offsets[c] + rank < offsets[c + 1]);
             let start = (rng.uniform(step, c as u64, Stream::Collision) * 2.0) as usize;
-            *v = if (rank + start) % 2 == 0 {
+            *v = if (rank + start).is_multiple_of(2) {
                 0.0
             } else if by_position {
                 let s = ((position[i] - grid.lo) / grid.spacing - 0.5)

@@ -281,10 +281,13 @@ impl CellStep {
             if j >= i {
                 j += 1;
             }
-            let mut g2 = 0.0;
-            for c in 0..d {
-                g2 += (v[i][c] - v[j][c]) * (v[i][c] - v[j][c]);
-            }
+            let (vi, vj) = (v[i], v[j]);
+            let g2: f64 = vi
+                .iter()
+                .zip(&vj)
+                .take(d)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
             let g = g2.sqrt();
             let ratio = if a == 0.0 { 1.0 } else { (g / g_max).powf(a) };
             g_max = g_max.max(g);

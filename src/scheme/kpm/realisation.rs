@@ -93,9 +93,11 @@ impl EulerRealisation {
             gamma,
             velocity_components,
         };
-        if !(1..=3).contains(&velocity_components)
-            || !(gamma.is_finite() && gamma > 1.0 && gamma <= (d + 2.0) / d * (1.0 + 1e-12))
-        {
+        let realisable = (1..=3).contains(&velocity_components)
+            && gamma.is_finite()
+            && gamma > 1.0
+            && gamma <= (d + 2.0) / d * (1.0 + 1e-12);
+        if !realisable {
             return Err(refused);
         }
         // γ = (d + 2)/d written in decimal rounds K to ±1e−15: that is the gas without

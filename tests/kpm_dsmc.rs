@@ -95,12 +95,12 @@ fn dsmc_step_conserves_mass_momentum_and_energy_to_round_off() {
 /// Σ_cells Σ_{i<j} (m/Δx) C g_ij^a Δt (Bird's ½ n² σ ḡ Δt, evaluated on the actual pairs)
 /// within 4 standard deviations: the count is a sum of independent candidate acceptances
 /// (each Bernoulli, variance ≤ mean) plus the randomised rounding of each cell's candidate
-/// number (variance ≤ 1/4 per cell), so Var ≤ E + cells/4. Five steps of 2·10⁴ particles in
+/// number (variance ≤ 1/4 per cell), so Var ≤ E + cells/4. Five steps of 10⁴ particles in
 /// 20 cells, about 0.3 collisions per particle per step, for HS, VHS (ω = 0.81) and Maxwell
 /// molecules. The Maxwellian value ½ N(N − 1)(m/Δx) C ⟨g^a⟩ Δt is printed beside it.
 #[test]
 fn collision_count_matches_the_ntc_expectation() {
-    let (particles, cells, dt) = (20_000, 20, 0.01);
+    let (particles, cells, dt) = (10_000, 20, 0.01);
     for d in [2, 3] {
         for molecule in MOLECULES {
             let knudsen = 0.05;

@@ -1,6 +1,8 @@
 //! The right-hand side of SPH + rigid bodies (src/scheme/sph/bodies/) allocates nothing after
 //! warm-up while the neighbour list stays valid: the placed state, its derivative and the body
-//! loads are buffers kept between evaluations.
+//! loads are buffers kept between evaluations. Measured on a one-thread rayon pool, counting
+//! that thread's allocations: all the work runs there, while the global pool's idle workers
+//! and the harness allocate on their own threads now and then.
 
 use std::path::Path;
 
@@ -10,7 +12,7 @@ use pmol_integrators::SemiDiscreteSystem;
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;
-use counting_allocator::{allocations, Counting};
+use counting_allocator::{thread_allocations as allocations, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -27,6 +29,16 @@ fn coupled_rhs_does_not_allocate_after_warm_up() {
             include_str!("../scenes/body_box_2d_sph.toml"),
         ),
     ] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        pool.install(|| check(path, text));
+    }
+}
+
+fn check(path: &str, text: &str) {
+    {
         let sets = vec!["scheme.resolution=20".to_string()];
         let scene = Scene::from_str_with(Path::new(path), text, &sets).unwrap();
         let x;

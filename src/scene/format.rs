@@ -58,12 +58,17 @@
 //! p = 100.0                        # (ρ = γ = 1.4: c = √p, so Ma = |u|/√p)
 //! gamma = 1.4
 //! wavenumber = 1                   # optional k ≥ 1 (default 1)
+//! [initial.scalar_riemann]         # a scalar law's Riemann problem: kpm with law = "burgers"
+//! x0 = 0.5                         # only (exact: scheme::kpm::burgers::exact_riemann)
+//! left = 1.0                       # value for x < x0 (≥ 0: the particles carry positive
+//! right = 0.0                      #   weights), value for x > x0
 //!
 //! [physics]                        # the effects; an absent one is not simulated at all
 //! eos = "ideal_gas"                # ideal_gas (energy equation) | isentropic | tait
 //! viscosity = { nu = 0.01 }        # optional: Navier–Stokes viscous term, kinematic ν ≥ 0
 //! gravity = [0.0, -9.81]           # optional: constant body force, `dimension` numbers
-//! # knudsen = 1e-3                 # kpm with bgk/dsmc: ε of seed eq. 4.1
+//! # knudsen = 1e-3                 # kpm with bgk/dsmc: ε of seed eq. 4.1 (bgk: relaxation
+//!                                  #   time; dsmc: mean free path at ρ = 1, T = 1)
 //!
 //! [scheme]                         # required
 //! kind = "fv"                      # fv | sph | fvpm | kpm
@@ -92,6 +97,17 @@
 //! # fluid_box = { lo = [0.0, 0.0], hi = [1.0, 2.0] }   # sph with walls: the fluid fills only
 //!                                  # this box at t = 0 (default the whole domain); the rest of
 //!                                  # the walled domain is empty (free surface)
+//! # velocity_components = 3        # kpm: 1 | 2 | 3 velocity components per particle (default
+//!                                  #   1); realises γ ≤ (d + 2)/d: 3, 2, 5/3, the rest of the
+//!                                  #   energy as K = 2/(γ − 1) − d internal degrees of freedom
+//! # molecule = "hard_sphere"       # kpm, dsmc: hard_sphere | vhs (default hard_sphere)
+//! # omega = 0.81                   # kpm, dsmc, vhs: viscosity exponent ω ∈ [0.5, 1] (default
+//!                                  #   0.81, argon); physics.knudsen is the mean free path
+//!                                  #   of the state ρ = 1, T = p/ρ = 1 (scheme::kpm::dsmc)
+//! # law = "burgers"                # kpm: euler | burgers (default euler); burgers needs
+//!                                  #   [initial.scalar_riemann] (scheme::kpm::burgers)
+//! # particle_dumps = true          # kpm: write particles_<k>.csv at the output times and
+//!                                  #   particles_final.csv: x, v_x[, v_y, v_z], weight
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -164,6 +180,7 @@ pub struct InitialSection {
     pub noh: Option<NohSection>,
     pub taylor_green: Option<TaylorGreenSection>,
     pub entropy_wave: Option<EntropyWaveSection>,
+    pub scalar_riemann: Option<ScalarRiemannSection>,
 }
 
 /// `[initial.entropy_wave]`.
@@ -181,6 +198,15 @@ pub struct EntropyWaveSection {
 
 fn default_wavenumber() -> u32 {
     1
+}
+
+/// `[initial.scalar_riemann]`: a Riemann problem of a scalar law (kpm, `law = "burgers"`).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScalarRiemannSection {
+    pub x0: f64,
+    pub left: f64,
+    pub right: f64,
 }
 
 /// `[initial.taylor_green]`.
@@ -333,6 +359,16 @@ pub struct SchemeSection {
     pub fluid_box: Option<BoxSection>,
     /// sph: δ of the δ-SPH density diffusion added to density by continuity (absent: off).
     pub density_diffusion: Option<f64>,
+    /// kpm: velocity components per particle, 1 | 2 | 3 (default 1).
+    pub velocity_components: Option<usize>,
+    /// kpm with dsmc: hard_sphere | vhs (default hard_sphere).
+    pub molecule: Option<String>,
+    /// kpm with dsmc and molecule = vhs: viscosity exponent ω in [0.5, 1] (default 0.81).
+    pub omega: Option<f64>,
+    /// kpm: the conservation law the particles realise, euler | burgers (default euler).
+    pub law: Option<String>,
+    /// kpm: also write particles_<k>.csv / particles_final.csv (x, v…, weight per particle).
+    pub particle_dumps: Option<bool>,
 }
 
 /// `fluid_box = { lo = [..], hi = [..] }`.
@@ -398,6 +434,11 @@ impl SchemeSection {
         add(self.energy.is_some(), "energy");
         add(self.fluid_box.is_some(), "fluid_box");
         add(self.density_diffusion.is_some(), "density_diffusion");
+        add(self.velocity_components.is_some(), "velocity_components");
+        add(self.molecule.is_some(), "molecule");
+        add(self.omega.is_some(), "omega");
+        add(self.law.is_some(), "law");
+        add(self.particle_dumps.is_some(), "particle_dumps");
         keys
     }
 }

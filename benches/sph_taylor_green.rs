@@ -1,9 +1,13 @@
-//! Throughput of 2D weakly compressible SPH on the Taylor–Green vortex
-//! (`scenes/taylor_green_sph.toml` at 100², Ma = 0.1, Wendland C2, Morris viscosity, density by
-//! summation): one RK4 step (four RHS evaluations) per iteration, on 1 and 2 rayon threads.
-//! Particle-steps/s = 10⁴ / (time per iteration) (criterion's "elements/s"); pair
-//! interactions/s = 4 × (neighbour-list entries, skin included, both directions) / (time per
-//! iteration), printed once per thread count.
+//! Throughput of weakly compressible SPH (issue 4): the 2D Taylor–Green vortex
+//! (`scenes/taylor_green_sph.toml` at 100², Ma = 0.1, quintic spline with h = Δx, Morris
+//! viscosity, density by continuity) with RK4 (four right-hand sides per step, with the scene's
+//! particle shifting) and leapfrog (one, without shifting, which has no leapfrog partition), and
+//! a 3D periodic box of 32³ particles with the same physics, on 1 and 2 rayon threads.
+//!
+//! Each case prints, from one timed run of several steps of the stepper alone (no stable-step
+//! estimate, no output): particle-steps/s = particles × steps / s, and pair interactions/s =
+//! (interacting pairs, r < support·h, both directions) × right-hand sides / s, with the
+//! neighbour-list entries (skin included) for reference. Criterion then times one step.
 //!
 //! `cargo bench --bench sph_taylor_green`
 
@@ -12,54 +16,164 @@ use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use pmol::scene::Scene;
-use pmol::scheme::sph::build_scheme;
+use pmol::scheme::sph::{build_scheme, SphScheme};
 use pmol_integrators::explicit::ExplicitStepper;
+use pmol_integrators::leapfrog::Leapfrog;
 use pmol_integrators::rk4::Rk4;
 use pmol_integrators::SemiDiscreteSystem;
 
-const SCENE: &str = include_str!("../scenes/taylor_green_sph.toml");
-const RESOLUTION: usize = 100;
+const TAYLOR_GREEN: &str = include_str!("../scenes/taylor_green_sph.toml");
 
-fn rk4_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("sph_2d_taylor_green_rk4_step_1e4_particles");
-    let particles = (RESOLUTION * RESOLUTION) as u64;
-    group.throughput(Throughput::Elements(particles));
+/// A periodic unit cube at rest with the Taylor–Green scene's physics without shifting (so that
+/// leapfrog applies): the pair work of a 3D weakly compressible run (the per-pair cost does not
+/// depend on the velocity field).
+const BOX_3D: &str = r#"
+name = "sph_bench_box_3d"
+dimension = 3
+t_end = 1.0
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [1.0, 1.0, 1.0]
+boundary = "periodic"
+[initial.uniform]
+rho = 1.0
+u = [0.0, 0.0, 0.0]
+p = 100.0
+gamma = 1.0
+[physics]
+eos = "tait"
+viscosity = { nu = 0.01 }
+[scheme]
+kind = "sph"
+resolution = 32
+kernel = "quintic_spline"
+density = "continuity"
+smoothing_length = { fixed = 0.03125 }
+[integrator]
+method = "rk4"
+cfl = 0.5
+"#;
+
+/// Interacting pairs (both directions) of the scheme at x.
+fn interacting_pairs<const D: usize>(scheme: &SphScheme<D>, x: &[f64]) -> usize {
+    let list = scheme.neighbor_list();
+    let domain = list.domain();
+    let (positions, _) = x[..scheme.moving() * D].as_chunks::<D>();
+    let h = scheme.smoothing_lengths();
+    let support = pmol::kernel::Kernel::support(&scheme.config().kernel);
+    (0..scheme.moving())
+        .map(|i| {
+            list.neighbors_of(i)
+                .iter()
+                .filter(|&&j| {
+                    let j = j as usize;
+                    let dx = domain.displacement(&positions[i], &positions[j]);
+                    let r2: f64 = dx.iter().map(|c| c * c).sum();
+                    let reach = support * h[i].max(h[j]);
+                    r2 < reach * reach
+                })
+                .count()
+        })
+        .sum()
+}
+
+fn bench_case<const D: usize, S: ExplicitStepper>(
+    c: &mut Criterion,
+    name: &str,
+    scene: &Scene,
+    mut stepper: S,
+    rhs_per_step: usize,
+    timed_steps: usize,
+) {
+    let mut group = c.benchmark_group(name);
     group.sample_size(10);
+    group.measurement_time(std::time::Duration::from_secs(3));
+    group.warm_up_time(std::time::Duration::from_millis(500));
     for threads in [1, 2] {
-        let sets = vec![format!("scheme.resolution={RESOLUTION}")];
-        let scene =
-            Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), SCENE, &sets).unwrap();
-        let mut scheme = build_scheme::<2>(&scene).unwrap();
+        let mut scheme = build_scheme::<D>(scene).unwrap();
+        let particles = scheme.moving();
+        group.throughput(Throughput::Elements(particles as u64));
         let mut x = scheme.initial_state();
         let dt = 0.5 * scheme.stable_step(0.0, &x).unwrap().dt;
-        let mut stepper = Rk4::default();
+        stepper.restart();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
-            // Warm-up (builds the neighbour list), then one timed estimate of pairs/s.
+            // Warm-up (neighbour list, buffers), then one timed run of several steps.
             stepper.step(&mut scheme, 0.0, dt, &mut x);
-            let pairs = scheme.neighbor_list().neighbors().len() as f64;
-            let repeats = 5;
+            let mut t = dt;
+            let pairs = interacting_pairs(&scheme, &x) as f64;
+            let entries = scheme.neighbor_list().neighbors().len();
             let start = Instant::now();
-            for _ in 0..repeats {
-                stepper.step(&mut scheme, 0.0, dt, &mut x);
+            for _ in 0..timed_steps {
+                stepper.step(&mut scheme, t, dt, &mut x);
+                scheme.after_step(t + dt, dt, &mut x).unwrap();
+                t += dt;
             }
-            let per_step = start.elapsed().as_secs_f64() / repeats as f64;
+            let per_step = start.elapsed().as_secs_f64() / timed_steps as f64;
             println!(
-                "sph taylor-green 100², {threads} thread(s): {:.3e} particle-steps/s, \
-                 {:.3e} pair interactions/s ({pairs} list entries)",
+                "{name}, {threads} thread(s): {:.3e} particle-steps/s, {:.3e} pair \
+                 interactions/s ({particles} particles, {pairs} interacting pairs, {entries} \
+                 list entries, {:.3} ms/step)",
                 particles as f64 / per_step,
-                4.0 * pairs / per_step
+                rhs_per_step as f64 * pairs / per_step,
+                1e3 * per_step
             );
         });
+        let mut t = 0.0;
         group.bench_function(BenchmarkId::new("threads", threads), |b| {
-            b.iter(|| pool.install(|| stepper.step(&mut scheme, 0.0, dt, &mut x)))
+            b.iter(|| {
+                pool.install(|| {
+                    stepper.step(&mut scheme, t, dt, &mut x);
+                    scheme.after_step(t + dt, dt, &mut x).unwrap();
+                    t += dt;
+                })
+            })
         });
     }
     group.finish();
 }
 
-criterion_group!(benches, rk4_step);
+fn taylor_green_scene(resolution: usize, shifting: bool) -> Scene {
+    let text = if shifting {
+        TAYLOR_GREEN.to_string()
+    } else {
+        TAYLOR_GREEN.replace("particle_shifting = 1.0\n", "")
+    };
+    let sets = vec![
+        format!("scheme.resolution={resolution}"),
+        format!("scheme.smoothing_length.fixed={}", 1.0 / resolution as f64),
+    ];
+    Scene::from_str_with(
+        Path::new("scenes/taylor_green_sph.toml"),
+        &text,
+        &sets,
+    )
+    .unwrap()
+}
+
+fn taylor_green_2d(c: &mut Criterion) {
+    let scene = taylor_green_scene(100, true);
+    bench_case::<2, _>(c, "sph_2d_taylor_green_100x100_rk4", &scene, Rk4::default(), 4, 10);
+    let scene = taylor_green_scene(100, false);
+    assert!(scene.scheme_options.particle_shifting.is_none());
+    let leapfrog = {
+        let scheme = build_scheme::<2>(&scene).unwrap();
+        Leapfrog::new(scheme.partition().unwrap())
+    };
+    bench_case::<2, _>(c, "sph_2d_taylor_green_100x100_leapfrog", &scene, leapfrog, 1, 40);
+}
+
+fn box_3d(c: &mut Criterion) {
+    let scene = Scene::from_str_with(Path::new("sph_bench_box_3d.toml"), BOX_3D, &[]).unwrap();
+    let leapfrog = {
+        let scheme = build_scheme::<3>(&scene).unwrap();
+        Leapfrog::new(scheme.partition().unwrap())
+    };
+    bench_case::<3, _>(c, "sph_3d_box_32x32x32_leapfrog", &scene, leapfrog, 1, 10);
+}
+
+criterion_group!(benches, taylor_green_2d, box_3d);
 criterion_main!(benches);

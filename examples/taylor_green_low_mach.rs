@@ -5,9 +5,11 @@
 //! KE_exact = (ρU²/4) exp(−16π²νt) (`exact::taylor_green`).
 //!
 //! ```text
-//! cargo run --release --example taylor_green_low_mach -- [resolution] [t_end] [Ma,Ma,...] [methods]
+//! cargo run --release --example taylor_green_low_mach -- [resolution] [t_end] [Ma,Ma,...] [methods] [key=value,...]
 //! ```
-//! defaults: 50, 0.5, `0.1,0.03,0.01`, `rk4,leapfrog,bdf,esdirk34`. Explicit methods run at
+//! The smoothing length is h = Δx = 1/resolution (the scene's h/Δx at any resolution);
+//! defaults: 50, 0.5, `0.1,0.03,0.01`, `rk4,leapfrog,bdf,esdirk34`, no further scene overrides
+//! (e.g. `scheme.density=summation`). Explicit methods run at
 //! CFL 0.5 of the stable step; bdf and esdirk34 adaptively with rtol = atol = 1e-4.
 
 use std::path::Path;
@@ -18,6 +20,9 @@ use pmol::scene::Scene;
 use pmol_integrators::{run, Method, RunConfig, StepControl};
 
 const SCENE: &str = include_str!("../scenes/taylor_green_sph.toml");
+
+/// h/Δx of `scenes/taylor_green_sph.toml` (fixed h = 0.02 at resolution 50).
+const H_OVER_SPACING: f64 = 1.0;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -35,6 +40,10 @@ fn main() {
         .split(',')
         .map(str::to_string)
         .collect();
+    let extra: Vec<String> = args
+        .get(5)
+        .map(|a| a.split(',').map(str::to_string).collect())
+        .unwrap_or_default();
     println!("Taylor-Green SPH, {resolution}^2 particles, t_end = {t_end}, Re = 100");
     println!(
         "{:>6} {:>9} {:>8} {:>9} {:>9} {:>10} {:>12}",
@@ -42,14 +51,16 @@ fn main() {
     );
     for &ma in &machs {
         let p0 = 1.0 / (ma * ma);
-        let sets = vec![
+        let mut sets = vec![
             format!("scheme.resolution={resolution}"),
             format!("t_end={t_end}"),
             format!("initial.taylor_green.p0={p0}"),
+            format!("scheme.smoothing_length.fixed={}", H_OVER_SPACING / resolution as f64),
         ];
+        sets.extend(extra.iter().cloned());
         let scene =
             Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), SCENE, &sets).unwrap();
-        let nu = scene.physics.viscosity.unwrap();
+        let nu = scene.physics.viscosity.unwrap_or(0.0);
         let exact = TaylorGreenVortex::new(1.0, nu, 1.0, p0)
             .unwrap()
             .mean_kinetic_energy(t_end);

@@ -1,10 +1,13 @@
 //! The 2D Taylor–Green vortex with weakly compressible SPH (`scenes/taylor_green_sph.toml`,
-//! Re = 100, Ma = 0.1, Wendland C2): the kinetic energy decays like exp(−16π²νt)
-//! (`exact::taylor_green`). At the small size of this test (30², t_end = 0.1, RK4 at CFL 0.5)
-//! the measured relative error of the total kinetic energy is 9.92e-2: the particles start at
-//! uniform density (so without the vortex's O(ρU²) pressure field, which builds up through
-//! acoustic waves), and the SPH Morris viscosity on a 30² lattice is not converged. The value is
-//! pinned as a regression to ±3 % of itself; the decay itself must be within 12 % of exact.
+//! Re = 100, Ma = 0.1, quintic spline with h = Δx, density by continuity started from the
+//! exact pressure field, particle shifting): the kinetic energy decays like exp(−16π²νt)
+//! (`exact::taylor_green`).
+//!
+//! Measured relative errors of the total kinetic energy at t = 0.5 (RK4, CFL 0.5; `cargo run
+//! --release --example taylor_green_low_mach -- N 0.5 0.1 rk4`): −3.34e-2 at 25², −2.02e-2 at
+//! 50² (so the error decreases with resolution; the 50² run takes too long for this suite).
+//! Before the exact initial pressure and particle shifting, the scene lost −97 % at 50²: the
+//! particles paired and clustered along the stretching directions of the flow.
 
 use std::path::Path;
 
@@ -14,13 +17,21 @@ use pmol_integrators::{run, RunConfig};
 
 const SCENE: &str = include_str!("../scenes/taylor_green_sph.toml");
 
-/// Measured at the commit adding this test (x86-64, release).
-const PINNED_KE_ERROR: f64 = 9.916e-2;
+/// Measured at the commit adding this test (x86-64, release): 25², t = 0.5.
+const PINNED_KE_ERROR_25: f64 = -3.335e-2;
 
-fn ke_relative_error(sets: &[&str]) -> (f64, f64, usize) {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let scene =
-        Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), SCENE, &sets).unwrap();
+/// The scene at `resolution` particles per unit length with h = Δx, and further overrides.
+fn scene_at(resolution: usize, sets: &[String]) -> Scene {
+    let mut all = vec![
+        format!("scheme.resolution={resolution}"),
+        format!("scheme.smoothing_length.fixed={}", 1.0 / resolution as f64),
+    ];
+    all.extend(sets.iter().cloned());
+    Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), SCENE, &all).unwrap()
+}
+
+/// (relative KE error at t_end, steps).
+fn ke_relative_error(scene: &Scene) -> (f64, usize) {
     let (mut scheme, mut x) = scene.build().unwrap();
     let ke0 = scheme.totals(&x).energy;
     let cfg = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
@@ -33,19 +44,41 @@ fn ke_relative_error(sets: &[&str]) -> (f64, f64, usize) {
         "{ke0}"
     );
     let exact = vortex.mean_kinetic_energy(scene.t_end);
-    (ke, (ke - exact) / exact, stats.steps)
+    ((ke - exact) / exact, stats.steps)
 }
 
 #[test]
 fn kinetic_energy_decays_like_exp_minus_16_pi_squared_nu_t() {
-    let (ke, error, steps) = ke_relative_error(&["scheme.resolution=30", "t_end=0.1"]);
-    assert!(ke.is_finite() && ke < 0.25, "KE {ke} must decay from 1/4");
+    let (error, steps) = ke_relative_error(&scene_at(25, &[]));
     assert!(
-        error.abs() < 0.12,
+        error.abs() < 0.04,
         "relative KE error {error} ({steps} steps)"
     );
     assert!(
-        (error.abs() - PINNED_KE_ERROR).abs() < 0.03 * PINNED_KE_ERROR,
-        "regression pin: relative KE error {error}, pinned {PINNED_KE_ERROR}"
+        (error - PINNED_KE_ERROR_25).abs() < 0.03 * PINNED_KE_ERROR_25.abs(),
+        "regression pin: relative KE error {error}, pinned {PINNED_KE_ERROR_25}"
+    );
+}
+
+/// The stiff low-Mach limit: with c0 = U/Ma the acoustic CFL condition makes an explicit
+/// method's step count grow like 1/Ma. A reduced case (10², t_end = 0.02, RK4 at CFL 0.5) at
+/// Ma = 0.1 and 0.01: the observed slope d log(steps)/d log(1/Ma) must be 1 to within 5 %.
+#[test]
+fn explicit_step_count_grows_like_one_over_mach() {
+    let steps_at = |mach: f64| {
+        let sets = vec![
+            "t_end=0.02".to_string(),
+            format!("initial.taylor_green.p0={}", 1.0 / (mach * mach)),
+        ];
+        let scene = scene_at(10, &sets);
+        let (mut scheme, mut x) = scene.build().unwrap();
+        let cfg = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+        run(&mut *scheme, &mut x, &cfg, &mut ()).unwrap().steps as f64
+    };
+    let (coarse, fine) = (steps_at(0.1), steps_at(0.01));
+    let slope = (fine / coarse).ln() / 10f64.ln();
+    assert!(
+        (slope - 1.0).abs() < 0.05,
+        "steps {coarse} at Ma = 0.1, {fine} at Ma = 0.01: slope {slope}"
     );
 }

@@ -112,6 +112,8 @@ pub struct Domain<const D: usize> {
     lo: [f64; D],
     hi: [f64; D],
     lengths: [f64; D],
+    /// 1/L per axis, so that the minimum image of every pair costs a product, not a division.
+    inverse_lengths: [f64; D],
     periodic: [bool; D],
 }
 
@@ -134,6 +136,7 @@ impl<const D: usize> Domain<D> {
             lo,
             hi,
             lengths,
+            inverse_lengths: lengths.map(|l| 1.0 / l),
             periodic,
         })
     }
@@ -155,14 +158,21 @@ impl<const D: usize> Domain<D> {
         &self.periodic
     }
 
-    /// x_i − x_j with the minimum-image convention on periodic axes.
+    /// x_i − x_j with the minimum-image convention on periodic axes: dx − L·round(dx/L), with
+    /// dx/L as dx·(1/L). The product may differ from the quotient in the last bit, which can
+    /// change the chosen image only where |dx|/L is within round-off of a half-integer, i.e. for
+    /// pairs half a period apart, far beyond any cut-off the list accepts (< L/2); the returned
+    /// component is then still a valid image. For |dx| < L/2 it is dx bit for bit.
     #[inline]
     pub fn displacement(&self, x_i: &[f64; D], x_j: &[f64; D]) -> [f64; D] {
         let mut dx = [0.0; D];
         for axis in 0..D {
             dx[axis] = x_i[axis] - x_j[axis];
+            if self.periodic[axis] {
+                dx[axis] -= self.lengths[axis] * (dx[axis] * self.inverse_lengths[axis]).round();
+            }
         }
-        minimum_image(dx, &self.lengths, &self.periodic)
+        dx
     }
 }
 

@@ -76,6 +76,9 @@
 //! # equilibrium = "maxwellian"     # kpm: maxwellian | kaniel | three_delta
 //! # collisions = "projection"      # kpm: projection | bgk | dsmc | none
 //! # interpolation = "kernel"       # kpm: kernel | cells (seed eq. 4.4)
+//! # background_pressure = 1.0      # sph: p_b added to the equation of state (default 0)
+//! # particle_shifting = 1.0        # sph: shifting velocity δv = −4Uh Σ_j(…)V_j∇W_ij with
+//! #                                # this velocity scale U (Sun et al. 2017); absent = off
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -276,6 +279,10 @@ pub struct SchemeSection {
     pub collisions: Option<String>,
     /// kpm: kernel | cells (how macroscopic fields are interpolated, seed eq. 4.4).
     pub interpolation: Option<String>,
+    /// sph: background pressure p_b added to the equation of state (default 0).
+    pub background_pressure: Option<f64>,
+    /// sph: particle shifting with this velocity scale U of the flow; absent = off.
+    pub particle_shifting: Option<f64>,
 }
 
 /// `artificial_viscosity = { alpha, beta, epsilon }`.
@@ -330,6 +337,8 @@ impl SchemeSection {
         add(self.equilibrium.is_some(), "equilibrium");
         add(self.collisions.is_some(), "collisions");
         add(self.interpolation.is_some(), "interpolation");
+        add(self.background_pressure.is_some(), "background_pressure");
+        add(self.particle_shifting.is_some(), "particle_shifting");
         keys
     }
 }

@@ -32,6 +32,8 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "density",
             "artificial_viscosity",
             "smoothing_length",
+            "background_pressure",
+            "particle_shifting",
         ],
         "fvpm" => &[
             "flux",

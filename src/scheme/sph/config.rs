@@ -71,6 +71,15 @@ pub struct SphConfig<const D: usize> {
     pub positivity_floor: f64,
     /// Verlet skin of the neighbour list as a fraction of the interaction radius.
     pub skin_fraction: f64,
+    /// Background pressure p_b added to the equation of state of every particle, P = P_eos(ρ)
+    /// + p_b (0 by default). A constant adds no force on a regular lattice, but it keeps P > 0
+    /// in a weakly compressible flow whose pressure swings below the reference, where the
+    /// pressure term of eq. 2.5 would otherwise be attractive and particles clump (the
+    /// tensile instability; Swegle et al. 1995, Monaghan 2000). Not combined with walls,
+    /// whose wall state inverts the equation of state itself (`walls.rs`).
+    pub background_pressure: f64,
+    /// Particle shifting (`shifting.rs`) with this velocity scale U of the flow; `None`: off.
+    pub particle_shifting: Option<f64>,
 }
 
 /// A configuration or particle set the SPH scheme cannot run.
@@ -89,6 +98,12 @@ pub enum SphError {
     InvalidGravity(Vec<f64>),
     InvalidFloor(f64),
     InvalidSkin(f64),
+    /// A background pressure that is not finite, or not zero with walls.
+    InvalidBackgroundPressure(f64),
+    /// A particle-shifting velocity scale that is not finite and positive.
+    InvalidShiftingVelocity(f64),
+    /// Prescribed initial densities were asked for with density by summation.
+    PrescribedDensityNeedsContinuity,
     /// An axis flagged both periodic and wall.
     WallOnPeriodicAxis(usize),
     /// No moving particle, or a mass that is not positive.
@@ -141,6 +156,17 @@ impl fmt::Display for SphError {
             Self::InvalidGravity(g) => write!(f, "gravity {g:?} must be finite"),
             Self::InvalidFloor(v) => write!(f, "positivity floor = {v} must be finite and > 0"),
             Self::InvalidSkin(v) => write!(f, "skin fraction = {v} must be finite and ≥ 0"),
+            Self::InvalidShiftingVelocity(u) => write!(
+                f,
+                "particle shifting velocity scale = {u} must be finite and > 0"
+            ),
+            Self::PrescribedDensityNeedsContinuity => f.write_str(
+                "a prescribed initial density (pressure field) needs density = continuity",
+            ),
+            Self::InvalidBackgroundPressure(v) => write!(
+                f,
+                "background pressure = {v} must be finite, and 0 when the box has walls"
+            ),
             Self::WallOnPeriodicAxis(axis) => {
                 write!(f, "axis {axis} cannot be both periodic and a wall")
             }
@@ -198,6 +224,8 @@ impl<const D: usize> SphConfig<D> {
             gravity: None,
             positivity_floor: DEFAULT_POSITIVITY_FLOOR,
             skin_fraction: DEFAULT_SKIN_FRACTION,
+            background_pressure: 0.0,
+            particle_shifting: None,
         };
         config.validate()?;
         Ok(config)
@@ -248,6 +276,15 @@ impl<const D: usize> SphConfig<D> {
         if !(self.skin_fraction.is_finite() && self.skin_fraction >= 0.0) {
             return Err(SphError::InvalidSkin(self.skin_fraction));
         }
+        let p_b = self.background_pressure;
+        if !p_b.is_finite() || (p_b != 0.0 && self.walls.contains(&true)) {
+            return Err(SphError::InvalidBackgroundPressure(p_b));
+        }
+        if let Some(u) = self.particle_shifting {
+            if !(u.is_finite() && u > 0.0) {
+                return Err(SphError::InvalidShiftingVelocity(u));
+            }
+        }
         Ok(())
     }
 
@@ -263,6 +300,16 @@ impl<const D: usize> SphConfig<D> {
 
     pub fn with_walls(mut self, walls: [bool; D]) -> Self {
         self.walls = walls;
+        self
+    }
+
+    pub fn with_background_pressure(mut self, p_b: f64) -> Self {
+        self.background_pressure = p_b;
+        self
+    }
+
+    pub fn with_particle_shifting(mut self, velocity_scale: Option<f64>) -> Self {
+        self.particle_shifting = velocity_scale;
         self
     }
 

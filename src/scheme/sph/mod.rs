@@ -27,6 +27,7 @@
 //! | thermal energy, symmetric form (2.8) | `thermal_energy.rs` |
 //! | equations of state | `eos.rs` |
 //! | physical viscosity (Morris et al. 1997) | `viscosity.rs` |
+//! | particle shifting as a transport velocity (Sun et al. 2017) | `shifting.rs` |
 //! | gravity | `gravity.rs` |
 //! | walls: Adami boundary particles | `walls.rs` |
 //! | the two passes of F | `rhs.rs` |
@@ -72,6 +73,7 @@ mod pair;
 mod particles;
 mod rhs;
 mod scene;
+mod shifting;
 mod sparsity;
 mod thermal_energy;
 mod timestep;
@@ -97,8 +99,9 @@ use pmol_integrators::{
 };
 use rhs::{Properties, Rates, View};
 
-/// Interaction radius = support·max h × this, so that a moderate growth of h does not force a
-/// new list every step.
+/// Interaction radius = support·max h × this with a variable h, so that a moderate growth of h
+/// does not force a new list every step (with a fixed h the radius is support·h: headroom
+/// would only add list entries whose terms vanish).
 const CUTOFF_HEADROOM: f64 = 1.2;
 
 /// Fixed-point iterations of the initial summation density with variable h.
@@ -138,6 +141,9 @@ pub struct SphScheme<const D: usize> {
     properties: Vec<Properties>,
     rates: Vec<Rates<D>>,
     scratch: Vec<f64>,
+    /// Whether `rates` holds the rates of a right-hand side (read by the force condition of
+    /// the stable step, `timestep.rs`).
+    rates_evaluated: bool,
     effect_counts: Vec<(String, u64)>,
     initial: Vec<f64>,
 }
@@ -210,6 +216,7 @@ impl<const D: usize> SphScheme<D> {
             properties: vec![Properties::default(); n],
             rates: vec![Rates::default(); particles.moving],
             scratch: vec![0.0; layout.len()],
+            rates_evaluated: false,
             effect_counts: EFFECT_NAMES.iter().map(|s| (s.to_string(), 0)).collect(),
             initial: Vec::new(),
             particles,
@@ -235,6 +242,25 @@ impl<const D: usize> SphScheme<D> {
         scheme.initial = x;
         scheme.reported_builds = scheme.total_builds();
         Ok(scheme)
+    }
+
+    /// Density by continuity only: starts the moving particles from the densities of the
+    /// particle set instead of their summation density (the default of [`new`](Self::new)).
+    /// A scene uses it to start from a prescribed pressure field, e.g. the Taylor–Green
+    /// vortex, whose ρ_i come from the inverse equation of state; summation cannot carry such
+    /// a field on a lattice of equal masses. Variable smoothing lengths follow the new ρ_i.
+    pub fn start_from_prescribed_densities(&mut self) -> Result<(), SphError> {
+        let Some(o) = self.layout.densities() else {
+            return Err(SphError::PrescribedDensityNeedsContinuity);
+        };
+        let mut x = std::mem::take(&mut self.initial);
+        x[o..o + self.moving].copy_from_slice(&self.particles.densities[..self.moving]);
+        if let SmoothingLength::Variable { eta } = self.config.smoothing_length {
+            self.update_smoothing_lengths(&x, eta)?;
+        }
+        self.initial = x;
+        self.reported_builds = self.total_builds();
+        Ok(())
     }
 
     pub fn config(&self) -> &SphConfig<D> {
@@ -332,7 +358,11 @@ impl<const D: usize> SphScheme<D> {
     /// built at the initial positions.
     fn replace_list(&mut self) -> Result<(), SphError> {
         let h_max = self.h.iter().copied().fold(0.0, f64::max);
-        let cutoff = self.config.kernel.support() * h_max * CUTOFF_HEADROOM;
+        let headroom = match self.config.smoothing_length {
+            SmoothingLength::Fixed(_) => 1.0,
+            SmoothingLength::Variable { .. } => CUTOFF_HEADROOM,
+        };
+        let cutoff = self.config.kernel.support() * h_max * headroom;
         let positions = if self.initial.is_empty() {
             self.particles.positions.clone()
         } else {
@@ -551,8 +581,10 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
         }
         let mut rates = std::mem::take(&mut self.rates);
         rhs::fill_rates(&self.view(&self.neighbors), x, &self.properties, &mut rates);
-        rhs::write_derivative(self.layout, self.moving, x, &rates, dxdt);
+        let shifting = self.config.particle_shifting.is_some();
+        rhs::write_derivative(self.layout, self.moving, shifting, x, &rates, dxdt);
         self.rates = rates;
+        self.rates_evaluated = true;
         let enabled = self.enabled_effects();
         for (count, on) in self.effect_counts.iter_mut().zip(enabled) {
             if on {
@@ -569,8 +601,12 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
         self.sparsity_pattern().ok()
     }
 
-    /// Positions drift with the velocities (seed eq. 2.4).
+    /// Positions drift with the velocities (seed eq. 2.4); none with particle shifting, whose
+    /// positions drift with v + δv (`shifting.rs`).
     fn partition(&self) -> Option<Partition> {
+        if self.config.particle_shifting.is_some() {
+            return None;
+        }
         let v = self.layout.velocities();
         Some(Partition {
             drift: 0..v,
@@ -683,7 +719,9 @@ impl<const D: usize> Scheme for SphScheme<D> {
             let u = self.layout.energies().map_or(0.0, |o| x[o + i]);
             fields.volume.push(self.mass / rho_i);
             fields.rho.push(rho_i);
-            fields.p.push(self.config.eos.pressure(rho_i, u));
+            fields
+                .p
+                .push(self.config.eos.pressure(rho_i, u) + self.config.background_pressure);
             fields.e.push(self.internal_energy(x, rho_i, i));
         }
         fields

@@ -44,8 +44,14 @@ impl<const D: usize> Pair<D> {
         }
         let r = r2.sqrt();
         let g_i = kernel.gradient::<D>(&dx, r, h_i);
-        let g_j = kernel.gradient::<D>(&dx, r, h_j);
-        let grad = std::array::from_fn(|k| 0.5 * (g_i[k] + g_j[k]));
+        // Equal smoothing lengths (always so with a fixed h): ½(g + g) = g exactly, so the
+        // second evaluation is skipped without changing a bit.
+        let grad = if h_i == h_j {
+            g_i
+        } else {
+            let g_j = kernel.gradient::<D>(&dx, r, h_j);
+            std::array::from_fn(|k| 0.5 * (g_i[k] + g_j[k]))
+        };
         Some(Self {
             dx,
             r2,

@@ -11,8 +11,10 @@ use super::density::{continuity_rate, summation_density};
 use super::gravity::add_gravity;
 use super::momentum::{add_pressure_force, pressure_over_rho_squared};
 use super::pair::Pair;
+use super::shifting::ShiftSums;
 use super::thermal_energy::energy_rate;
 use super::viscosity::{add_viscous_force, morris_factor};
+use crate::kernel::Kernel;
 use crate::neighbors::{Domain, NeighborList};
 
 /// Particles from which the passes run in parallel (below, the rayon overhead dominates).
@@ -71,12 +73,14 @@ pub struct Properties {
     pub pressure_over_rho2: f64,
 }
 
-/// dv/dt, dρ/dt, du/dt of one particle.
+/// dv/dt, dρ/dt, du/dt of one particle, and its shifting velocity δv (zero without
+/// particle shifting, `shifting.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rates<const D: usize> {
     pub acceleration: [f64; D],
     pub density: f64,
     pub energy: f64,
+    pub shift: [f64; D],
 }
 
 impl<const D: usize> Default for Rates<D> {
@@ -85,6 +89,7 @@ impl<const D: usize> Default for Rates<D> {
             acceleration: [0.0; D],
             density: 0.0,
             energy: 0.0,
+            shift: [0.0; D],
         }
     }
 }
@@ -130,7 +135,7 @@ impl<const D: usize> View<'_, D> {
         // max() maps a NaN to the floor (see the field's documentation).
         let rho = raw.max(self.config.positivity_floor);
         let u = self.layout.energies().map_or(0.0, |o| x[o + i].max(0.0));
-        let pressure = self.config.eos.pressure(rho, u);
+        let pressure = self.config.eos.pressure(rho, u) + self.config.background_pressure;
         Properties {
             rho,
             pressure,
@@ -159,12 +164,25 @@ impl<const D: usize> View<'_, D> {
         let m = self.mass;
         let p_i = &props[i];
         let mut out = Rates::<D>::default();
+        let shifting = self.config.particle_shifting;
+        let kernel = &self.config.kernel;
+        let mut shift_sums = ShiftSums::<D>::default();
+        // W(Δp_i, h_i) of the δ⁺-SPH repulsion term, with Δp_i = (m/ρ_i)^{1/d}.
+        let inverse_w_spacing = if shifting.is_some() {
+            1.0 / kernel.value::<D>((m / p_i.rho).powf(1.0 / D as f64), self.h[i])
+        } else {
+            0.0
+        };
         for &j in self.neighbors.neighbors_of(i) {
             let j = j as usize;
             let Some(pair) = self.pair(x, i, j) else {
                 continue;
             };
             let p_j = &props[j];
+            if shifting.is_some() {
+                let w_ratio = kernel.value::<D>(pair.r2.sqrt(), self.h[i]) * inverse_w_spacing;
+                shift_sums.add(&pair, m / p_j.rho, w_ratio, p_i.rho, p_j.rho);
+            }
             let mut factor = p_i.pressure_over_rho2 + p_j.pressure_over_rho2;
             if let Some(av) = av {
                 factor += av.pi(
@@ -190,6 +208,14 @@ impl<const D: usize> View<'_, D> {
         }
         if let Some(g) = &self.config.gravity {
             add_gravity(&mut out.acceleration, g);
+        }
+        if let Some(velocity_scale) = shifting {
+            out.shift = shift_sums.finish(
+                velocity_scale,
+                self.h[i],
+                &mut out.acceleration,
+                &mut out.density,
+            );
         }
         out
     }
@@ -228,17 +254,25 @@ pub fn fill_rates<const D: usize>(
     }
 }
 
-/// Writes dX/dt: positions drift with the velocities (seed eq. 2.4), then the rates; frozen
-/// particles get zero derivatives.
+/// Writes dX/dt: positions drift with the velocities (seed eq. 2.4; plus the shifting
+/// velocity when `shifting`), then the rates; frozen particles get zero derivatives.
 pub fn write_derivative<const D: usize>(
     layout: Layout,
     moving: usize,
+    shifting: bool,
     x: &[f64],
     rates: &[Rates<D>],
     dxdt: &mut [f64],
 ) {
     let v = layout.velocities();
     dxdt[..moving * D].copy_from_slice(&x[v..v + moving * D]);
+    if shifting {
+        for (i, r) in rates.iter().enumerate() {
+            for (d, s) in dxdt[i * D..(i + 1) * D].iter_mut().zip(&r.shift) {
+                *d += s;
+            }
+        }
+    }
     dxdt[moving * D..v].fill(0.0);
     for (i, r) in rates.iter().enumerate() {
         dxdt[v + i * D..v + (i + 1) * D].copy_from_slice(&r.acceleration);

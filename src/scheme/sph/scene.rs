@@ -6,6 +6,8 @@
 //! | `scheme.kernel` | a [`KernelKind`] name (default `cubic_spline`) |
 //! | `scheme.density` | `summation` (default) or `continuity` |
 //! | `scheme.artificial_viscosity` | `{ alpha, beta, epsilon }`; absent: off |
+//! | `scheme.background_pressure` | p_b added to the equation of state (default 0; [`SphConfig::background_pressure`]) |
+//! | `scheme.particle_shifting` | velocity scale U of the shifting velocity (`shifting.rs`); absent: off |
 //! | `scheme.smoothing_length` | `{ factor = η }`: h_i = η (m/ρ_i)^{1/d} (default η = [`DEFAULT_ETA`]), or `{ fixed = h }` |
 //! | `physics.eos` | `ideal_gas`; `isentropic` (K = p/ρ^γ of the uniform state); `tait` (ρ₀ = ρ and c₀ = √(γ p/ρ) of the uniform state, so that the scene's p is the Tait stiffness ρ₀c₀²/γ) |
 //! | `physics.viscosity`, `physics.gravity` | the Morris viscous term and the body force |
@@ -109,6 +111,7 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             beta: a.beta,
             epsilon: a.epsilon,
         });
+    let background_pressure = options.background_pressure.unwrap_or(0.0);
     let gamma = scene.initial.gamma();
     let per_unit_length = scene.scheme.resolution;
     let h_estimate = |spacing: f64| match smoothing_length {
@@ -168,9 +171,11 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
             (eos, set)
         }
         // The Taylor–Green vortex: a lattice with the exact velocity field on the periodic unit
-        // square, weakly compressible with ρ0 = ρ and c0 = √(γ p0/ρ) (Ma = U/c0 set by p0). The
-        // particles start at uniform density, so the initial pressure is the background one;
-        // the O(ρU²) pressure field of the vortex builds up in the first acoustic times.
+        // square, weakly compressible with ρ0 = ρ and c0 = √(γ p0/ρ) (Ma = U/c0 set by p0). With
+        // density by continuity the particles start at the density whose Tait pressure is the
+        // exact variation p − p0 (the scene's background pressure, if any, is a constant on
+        // top); by summation they start at uniform density and the O(ρU²) pressure field
+        // builds up through acoustic waves in the first acoustic times.
         InitialCondition::TaylorGreen { rho, p0, .. } => {
             if scene.physics.eos != "tait" {
                 return Err(error("[initial.taylor_green] needs eos = \"tait\""));
@@ -188,9 +193,14 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
                 c0: (gamma * p0 / rho).sqrt(),
                 gamma,
             };
-            let set = ParticleSet::lattice(lo, hi, per_unit_length, [false; D], 0.0, |x| {
+            let mut set = ParticleSet::lattice(lo, hi, per_unit_length, [false; D], 0.0, |x| {
                 scene.initial.primitive(x)
             });
+            for (density, &p) in set.densities.iter_mut().zip(&set.pressures) {
+                *density = eos
+                    .density_at_pressure(p - p0)
+                    .ok_or_else(|| error(format!("no density has pressure {p}")))?;
+            }
             (eos, set)
         }
         // The radially symmetric problems on a lattice (equal spacing, masses from the
@@ -217,7 +227,15 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
         .with_artificial_viscosity(artificial_viscosity)
         .with_walls(walls)
         .with_viscosity(scene.physics.viscosity)
-        .with_gravity(gravity);
+        .with_gravity(gravity)
+        .with_background_pressure(background_pressure)
+        .with_particle_shifting(options.particle_shifting);
     config.validate().map_err(error)?;
-    SphScheme::new(config, particles).map_err(error)
+    let prescribed_density = matches!(scene.initial, InitialCondition::TaylorGreen { .. })
+        && density == DensityMethod::Continuity;
+    let mut scheme = SphScheme::new(config, particles).map_err(error)?;
+    if prescribed_density {
+        scheme.start_from_prescribed_densities().map_err(error)?;
+    }
+    Ok(scheme)
 }

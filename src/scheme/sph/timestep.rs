@@ -11,6 +11,12 @@
 //!
 //! (μ_ij as in seed eq. 2.12, without h, only approaching pairs μ_ij < 0; without artificial
 //! viscosity the cfl bound is h_i/c_i). The smallest of the three is returned with its name.
+//!
+//! The force condition reads |a_i| from the latest right-hand side (the last stage of the
+//! previous step; a right-hand side is evaluated for it only before the first one): the bound
+//! is an order-of-magnitude estimate, a lag of one step changes a_i by O(dt), and evaluating
+//! F at x_n only for it would cost one more evaluation per step (a fifth for RK4, a second for
+//! leapfrog).
 
 use super::SphScheme;
 use pmol_integrators::{SemiDiscreteSystem, StableStep};
@@ -54,15 +60,16 @@ impl<const D: usize> SphScheme<D> {
             dt: dt_cfl,
             limited_by: "cfl",
         };
-        let mut derivative = std::mem::take(&mut self.scratch);
-        self.rhs(t, x, &mut derivative);
-        let v = self.layout.velocities();
-        for i in 0..self.moving {
-            let a = &derivative[v + i * D..v + (i + 1) * D];
+        if !self.rates_evaluated {
+            let mut derivative = std::mem::take(&mut self.scratch);
+            self.rhs(t, x, &mut derivative);
+            self.scratch = derivative;
+        }
+        for (i, rates) in self.rates.iter().enumerate() {
+            let a = &rates.acceleration;
             let magnitude = a.iter().map(|c| c * c).sum::<f64>().sqrt();
             let dt = (self.h[i] / magnitude).sqrt();
             if dt.is_nan() {
-                self.scratch = derivative;
                 return StableStep {
                     dt: f64::NAN,
                     limited_by: "force",
@@ -75,7 +82,6 @@ impl<const D: usize> SphScheme<D> {
                 };
             }
         }
-        self.scratch = derivative;
         if let Some(nu) = self.config.viscosity {
             let h_min = self.h[..self.moving]
                 .iter()

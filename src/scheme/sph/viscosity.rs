@@ -19,8 +19,9 @@ pub const MORRIS_REGULARISATION: f64 = 0.01;
 /// K_ij = ν (ρ_i + ρ_j) / (ρ_i ρ_j) · (x_ij·∇W_ij) / (r² + 0.01 h²), symmetric in (i, j).
 #[inline]
 pub fn morris_factor<const D: usize>(nu: f64, rho_i: f64, rho_j: f64, pair: &Pair<D>) -> f64 {
-    let mean_term = nu * (rho_i + rho_j) / (rho_i * rho_j);
-    mean_term * dot(&pair.dx, &pair.grad) / (pair.r2 + MORRIS_REGULARISATION * pair.h * pair.h)
+    // One division per pair: ν (ρ_i + ρ_j) (x_ij·∇W_ij) / (ρ_i ρ_j (r² + 0.01 h²)).
+    nu * (rho_i + rho_j) * dot(&pair.dx, &pair.grad)
+        / (rho_i * rho_j * (pair.r2 + MORRIS_REGULARISATION * pair.h * pair.h))
 }
 
 /// Adds m_j K_ij v_ij to the acceleration and returns the heating −½ m_j K_ij |v_ij|².

@@ -77,7 +77,7 @@ fn interacting_pairs<const D: usize>(scheme: &SphScheme<D>, x: &[f64]) -> usize 
         .sum()
 }
 
-fn bench_case<const D: usize, S: ExplicitStepper>(
+fn bench_case<const D: usize, S: ExplicitStepper + Send>(
     c: &mut Criterion,
     name: &str,
     scene: &Scene,
@@ -159,6 +159,14 @@ fn taylor_green_2d(c: &mut Criterion) {
     bench_case::<2, _>(c, "sph_2d_taylor_green_100x100_rk4", &scene, Rk4::default(), 4, 10);
     let scene = taylor_green_scene(100, false);
     assert!(scene.scheme_options.particle_shifting.is_none());
+    bench_case::<2, _>(
+        c,
+        "sph_2d_taylor_green_100x100_rk4_without_shifting",
+        &scene,
+        Rk4::default(),
+        4,
+        10,
+    );
     let leapfrog = {
         let scheme = build_scheme::<2>(&scene).unwrap();
         Leapfrog::new(scheme.partition().unwrap())

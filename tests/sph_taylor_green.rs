@@ -1,13 +1,14 @@
 //! The 2D Taylor–Green vortex with weakly compressible SPH (`scenes/taylor_green_sph.toml`,
 //! Re = 100, Ma = 0.1, quintic spline with h = Δx, density by continuity started from the
-//! exact pressure field, particle shifting): the kinetic energy decays like exp(−16π²νt)
-//! (`exact::taylor_green`).
+//! exact pressure field, δ-SPH density diffusion δ = 0.1, particle shifting): the kinetic
+//! energy decays like exp(−16π²νt) (`exact::taylor_green`).
 //!
-//! Measured relative errors of the total kinetic energy at t = 0.5 (RK4, CFL 0.5; `cargo run
-//! --release --example taylor_green_low_mach -- N 0.5 0.1 rk4`): −3.34e-2 at 25², −2.02e-2 at
-//! 50² (so the error decreases with resolution; the 50² run takes too long for this suite).
-//! Before the exact initial pressure and particle shifting, the scene lost −97 % at 50²: the
-//! particles paired and clustered along the stretching directions of the flow.
+//! Measured relative error of the total kinetic energy at t = 0.5 (RK4, CFL 0.5; `cargo run
+//! --release --example taylor_green_low_mach -- N 0.5 0.1 rk4`): −9.33e-3 at 25² (pinned
+//! below) and −1.96e-2 at 50² (too long a run for this suite): both within 2 %, but not
+//! decreasing, so no convergence is asserted.
+//! Before the exact initial pressure, shifting and density diffusion, the scene lost −97 % at
+//! 50²: the particles paired and clustered along the stretching directions of the flow.
 
 use std::path::Path;
 
@@ -18,7 +19,7 @@ use pmol_integrators::{run, RunConfig};
 const SCENE: &str = include_str!("../scenes/taylor_green_sph.toml");
 
 /// Measured at the commit adding this test (x86-64, release): 25², t = 0.5.
-const PINNED_KE_ERROR_25: f64 = -3.335e-2;
+const PINNED_KE_ERROR_25: f64 = -9.333e-3;
 
 /// The scene at `resolution` particles per unit length with h = Δx, and further overrides.
 fn scene_at(resolution: usize, sets: &[String]) -> Scene {
@@ -51,7 +52,7 @@ fn ke_relative_error(scene: &Scene) -> (f64, usize) {
 fn kinetic_energy_decays_like_exp_minus_16_pi_squared_nu_t() {
     let (error, steps) = ke_relative_error(&scene_at(25, &[]));
     assert!(
-        error.abs() < 0.04,
+        error.abs() < 0.02,
         "relative KE error {error} ({steps} steps)"
     );
     assert!(

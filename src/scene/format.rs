@@ -79,6 +79,7 @@
 //! # background_pressure = 1.0      # sph: p_b added to the equation of state (default 0)
 //! # particle_shifting = 1.0        # sph: shifting velocity δv = −4Uh Σ_j(…)V_j∇W_ij with
 //! #                                # this velocity scale U (Sun et al. 2017); absent = off
+//! # density_diffusion = 0.1        # sph, continuity: δ of δ-SPH (Molteni & Colagrossi 2009)
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -283,6 +284,8 @@ pub struct SchemeSection {
     pub background_pressure: Option<f64>,
     /// sph: particle shifting with this velocity scale U of the flow; absent = off.
     pub particle_shifting: Option<f64>,
+    /// sph: δ of the δ-SPH density diffusion (density by continuity); absent = off.
+    pub density_diffusion: Option<f64>,
 }
 
 /// `artificial_viscosity = { alpha, beta, epsilon }`.
@@ -339,6 +342,7 @@ impl SchemeSection {
         add(self.interpolation.is_some(), "interpolation");
         add(self.background_pressure.is_some(), "background_pressure");
         add(self.particle_shifting.is_some(), "particle_shifting");
+        add(self.density_diffusion.is_some(), "density_diffusion");
         keys
     }
 }

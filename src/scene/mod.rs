@@ -34,6 +34,7 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "smoothing_length",
             "background_pressure",
             "particle_shifting",
+            "density_diffusion",
         ],
         "fvpm" => &[
             "flux",

@@ -80,6 +80,8 @@ pub struct SphConfig<const D: usize> {
     pub background_pressure: f64,
     /// Particle shifting (`shifting.rs`) with this velocity scale U of the flow; `None`: off.
     pub particle_shifting: Option<f64>,
+    /// δ of the δ-SPH density diffusion (`density.rs`), density by continuity only; `None`: off.
+    pub density_diffusion: Option<f64>,
 }
 
 /// A configuration or particle set the SPH scheme cannot run.
@@ -100,6 +102,8 @@ pub enum SphError {
     InvalidSkin(f64),
     /// A background pressure that is not finite, or not zero with walls.
     InvalidBackgroundPressure(f64),
+    /// A density-diffusion δ that is not finite and positive, or density by summation.
+    InvalidDensityDiffusion(f64),
     /// A particle-shifting velocity scale that is not finite and positive.
     InvalidShiftingVelocity(f64),
     /// Prescribed initial densities were asked for with density by summation.
@@ -156,6 +160,10 @@ impl fmt::Display for SphError {
             Self::InvalidGravity(g) => write!(f, "gravity {g:?} must be finite"),
             Self::InvalidFloor(v) => write!(f, "positivity floor = {v} must be finite and > 0"),
             Self::InvalidSkin(v) => write!(f, "skin fraction = {v} must be finite and ≥ 0"),
+            Self::InvalidDensityDiffusion(d) => write!(
+                f,
+                "density diffusion delta = {d} must be finite and > 0, with density = continuity"
+            ),
             Self::InvalidShiftingVelocity(u) => write!(
                 f,
                 "particle shifting velocity scale = {u} must be finite and > 0"
@@ -226,6 +234,7 @@ impl<const D: usize> SphConfig<D> {
             skin_fraction: DEFAULT_SKIN_FRACTION,
             background_pressure: 0.0,
             particle_shifting: None,
+            density_diffusion: None,
         };
         config.validate()?;
         Ok(config)
@@ -280,6 +289,11 @@ impl<const D: usize> SphConfig<D> {
         if !p_b.is_finite() || (p_b != 0.0 && self.walls.contains(&true)) {
             return Err(SphError::InvalidBackgroundPressure(p_b));
         }
+        if let Some(d) = self.density_diffusion {
+            if !(d.is_finite() && d > 0.0) || self.density != DensityMethod::Continuity {
+                return Err(SphError::InvalidDensityDiffusion(d));
+            }
+        }
         if let Some(u) = self.particle_shifting {
             if !(u.is_finite() && u > 0.0) {
                 return Err(SphError::InvalidShiftingVelocity(u));
@@ -310,6 +324,11 @@ impl<const D: usize> SphConfig<D> {
 
     pub fn with_particle_shifting(mut self, velocity_scale: Option<f64>) -> Self {
         self.particle_shifting = velocity_scale;
+        self
+    }
+
+    pub fn with_density_diffusion(mut self, delta: Option<f64>) -> Self {
+        self.density_diffusion = delta;
         self
     }
 

@@ -37,3 +37,29 @@ pub fn summation_density<const D: usize, K: Kernel>(
 pub fn continuity_rate<const D: usize>(mass: f64, pair: &Pair<D>) -> f64 {
     mass * pair.dv_dot_grad
 }
+
+/// The δ-SPH density diffusion of Molteni & Colagrossi (2009), the pair's contribution to
+/// dρ_i/dt (density by continuity only):
+///
+/// ```text
+///     D_i = −2 δ h c_ij Σ_j (ρ_j − ρ_i) (x_ij·∇W_ij) / (r_ij² + 0.01 h²) · m/ρ_j ,
+/// ```
+///
+/// (x_ij·∇W_ij ≤ 0, so mass diffuses from dense to sparse particles). Weakly compressible
+/// continuity densities accumulate high-frequency noise that the equation of state turns into
+/// pressure noise of size c₀² δρ, which grows as Ma → 0; the term damps it on the acoustic time
+/// scale (it scales with c), while it is O(h²) for a smooth field. `delta` ≈ 0.1 (Antuono et
+/// al. 2010). The regularisation 0.01 h² is Morris's (`viscosity.rs`).
+#[inline]
+pub fn diffusion_rate<const D: usize>(
+    delta: f64,
+    sound_speed: f64,
+    mass: f64,
+    rho_i: f64,
+    rho_j: f64,
+    pair: &Pair<D>,
+) -> f64 {
+    let x_dot_grad = crate::euler::dot(&pair.dx, &pair.grad);
+    -2.0 * delta * pair.h * sound_speed * (rho_j - rho_i) * x_dot_grad * mass
+        / (rho_j * (pair.r2 + super::viscosity::MORRIS_REGULARISATION * pair.h * pair.h))
+}

@@ -21,7 +21,7 @@
 //! | configuration and errors | `config.rs` |
 //! | particle sets, lattices, buffer particles | `particles.rs` |
 //! | pair geometry, symmetrised ∇W_ij | `pair.rs` |
-//! | density by summation / continuity (2.6, 2.7) | `density.rs` |
+//! | density by summation / continuity (2.6, 2.7), δ-SPH density diffusion | `density.rs` |
 //! | pressure force (2.5) | `momentum.rs` |
 //! | artificial viscosity (2.12) | `artificial_viscosity.rs` |
 //! | thermal energy, symmetric form (2.8) | `thermal_energy.rs` |
@@ -140,6 +140,8 @@ pub struct SphScheme<const D: usize> {
     reported_builds: u64,
     properties: Vec<Properties>,
     rates: Vec<Rates<D>>,
+    /// Shifting velocities of every particle (empty without particle shifting).
+    shifts: Vec<[f64; D]>,
     scratch: Vec<f64>,
     /// Whether `rates` holds the rates of a right-hand side (read by the force condition of
     /// the stable step, `timestep.rs`).
@@ -215,6 +217,11 @@ impl<const D: usize> SphScheme<D> {
             reported_builds: 0,
             properties: vec![Properties::default(); n],
             rates: vec![Rates::default(); particles.moving],
+            shifts: if config.particle_shifting.is_some() {
+                vec![[0.0; D]; n]
+            } else {
+                Vec::new()
+            },
             scratch: vec![0.0; layout.len()],
             rates_evaluated: false,
             effect_counts: EFFECT_NAMES.iter().map(|s| (s.to_string(), 0)).collect(),
@@ -347,6 +354,7 @@ impl<const D: usize> SphScheme<D> {
             moving: self.moving,
             h: &self.h,
             prescribed_density: &self.particles.densities,
+            shifts: &self.shifts,
         }
     }
 
@@ -579,6 +587,11 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
             dxdt.fill(f64::NAN);
             return;
         }
+        if self.config.particle_shifting.is_some() {
+            let mut shifts = std::mem::take(&mut self.shifts);
+            rhs::fill_shifts(&self.view(&self.neighbors), x, &self.properties, &mut shifts);
+            self.shifts = shifts;
+        }
         let mut rates = std::mem::take(&mut self.rates);
         rhs::fill_rates(&self.view(&self.neighbors), x, &self.properties, &mut rates);
         let shifting = self.config.particle_shifting.is_some();
@@ -762,6 +775,12 @@ impl<const D: usize> Scheme for SphScheme<D> {
         }
         if self.config.gravity.is_some() {
             effects.push("gravity".to_string());
+        }
+        if self.config.density_diffusion.is_some() {
+            effects.push("density_diffusion".to_string());
+        }
+        if self.config.particle_shifting.is_some() {
+            effects.push("particle_shifting".to_string());
         }
         effects
     }

@@ -15,6 +15,8 @@ pub struct Pair<const D: usize> {
     pub dx: [f64; D],
     /// |x_i − x_j|².
     pub r2: f64,
+    /// |x_i − x_j|.
+    pub r: f64,
     /// v_i − v_j.
     pub dv: [f64; D],
     /// ∇W_ij (symmetrised).
@@ -55,6 +57,7 @@ impl<const D: usize> Pair<D> {
         Some(Self {
             dx,
             r2,
+            r,
             dv,
             grad,
             dv_dot_grad: dot(&dv, &grad),

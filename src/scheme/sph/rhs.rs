@@ -7,11 +7,11 @@ use rayon::prelude::*;
 
 use super::artificial_viscosity::ArtificialViscosity;
 use super::config::{DensityMethod, SphConfig};
-use super::density::{continuity_rate, summation_density};
+use super::density::{continuity_rate, diffusion_rate, summation_density};
 use super::gravity::add_gravity;
 use super::momentum::{add_pressure_force, pressure_over_rho_squared};
 use super::pair::Pair;
-use super::shifting::ShiftSums;
+use super::shifting::{shift_velocity, shift_weight, MinusVelocityGradient};
 use super::thermal_energy::energy_rate;
 use super::viscosity::{add_viscous_force, morris_factor};
 use crate::kernel::Kernel;
@@ -105,6 +105,9 @@ pub struct View<'a, const D: usize> {
     pub h: &'a [f64],
     /// Prescribed densities (used for frozen particles under summation).
     pub prescribed_density: &'a [f64],
+    /// Shifting velocities δv of every particle (filled by [`fill_shifts`] before the rates;
+    /// read only with particle shifting).
+    pub shifts: &'a [[f64; D]],
 }
 
 impl<const D: usize> View<'_, D> {
@@ -147,8 +150,18 @@ impl<const D: usize> View<'_, D> {
     /// The pair (i, j) at state x, or `None` beyond the kernel support.
     #[inline]
     pub fn pair(&self, x: &[f64], i: usize, j: usize) -> Option<Pair<D>> {
-        let positions = self.positions(x);
-        let velocities = self.velocities(x);
+        self.pair_of(self.positions(x), self.velocities(x), i, j)
+    }
+
+    /// [`pair`](Self::pair) from the position and velocity views of the state.
+    #[inline]
+    fn pair_of(
+        &self,
+        positions: &[[f64; D]],
+        velocities: &[[f64; D]],
+        i: usize,
+        j: usize,
+    ) -> Option<Pair<D>> {
         let dx = self.domain.displacement(&positions[i], &positions[j]);
         let dv = std::array::from_fn(|k| velocities[i][k] - velocities[j][k]);
         Pair::new(&self.config.kernel, dx, dv, self.h[i], self.h[j])
@@ -164,24 +177,19 @@ impl<const D: usize> View<'_, D> {
         let m = self.mass;
         let p_i = &props[i];
         let mut out = Rates::<D>::default();
-        let shifting = self.config.particle_shifting;
-        let kernel = &self.config.kernel;
-        let mut shift_sums = ShiftSums::<D>::default();
-        // W(Δp_i, h_i) of the δ⁺-SPH repulsion term, with Δp_i = (m/ρ_i)^{1/d}.
-        let inverse_w_spacing = if shifting.is_some() {
-            1.0 / kernel.value::<D>((m / p_i.rho).powf(1.0 / D as f64), self.h[i])
-        } else {
-            0.0
-        };
+        let shifting = self.config.particle_shifting.is_some();
+        let density_diffusion = self.config.density_diffusion;
+        let delta_v_i = if shifting { self.shifts[i] } else { [0.0; D] };
+        let mut minus_velocity_gradient = MinusVelocityGradient::<D>::default();
+        let (positions, velocities) = (self.positions(x), self.velocities(x));
         for &j in self.neighbors.neighbors_of(i) {
             let j = j as usize;
-            let Some(pair) = self.pair(x, i, j) else {
+            let Some(pair) = self.pair_of(positions, velocities, i, j) else {
                 continue;
             };
             let p_j = &props[j];
-            if shifting.is_some() {
-                let w_ratio = kernel.value::<D>(pair.r2.sqrt(), self.h[i]) * inverse_w_spacing;
-                shift_sums.add(&pair, m / p_j.rho, w_ratio, p_i.rho, p_j.rho);
+            if shifting {
+                minus_velocity_gradient.add(&pair, m / p_j.rho);
             }
             let mut factor = p_i.pressure_over_rho2 + p_j.pressure_over_rho2;
             if let Some(av) = av {
@@ -197,6 +205,16 @@ impl<const D: usize> View<'_, D> {
             }
             if continuity {
                 out.density += continuity_rate(m, &pair);
+                if shifting {
+                    let delta_v_j = &self.shifts[j];
+                    for k in 0..D {
+                        out.density += m * (delta_v_i[k] - delta_v_j[k]) * pair.grad[k];
+                    }
+                }
+                if let Some(delta) = density_diffusion {
+                    let c = 0.5 * (p_i.sound_speed + p_j.sound_speed);
+                    out.density += diffusion_rate(delta, c, m, p_i.rho, p_j.rho, &pair);
+                }
             }
             if let Some(nu) = nu {
                 let k = morris_factor(nu, p_i.rho, p_j.rho, &pair);
@@ -209,15 +227,41 @@ impl<const D: usize> View<'_, D> {
         if let Some(g) = &self.config.gravity {
             add_gravity(&mut out.acceleration, g);
         }
-        if let Some(velocity_scale) = shifting {
-            out.shift = shift_sums.finish(
-                velocity_scale,
-                self.h[i],
-                &mut out.acceleration,
-                &mut out.density,
-            );
+        if shifting {
+            minus_velocity_gradient.add_advection(&delta_v_i, &mut out.acceleration);
+            out.shift = delta_v_i;
         }
         out
+    }
+
+    /// The shifting velocity δv_i of moving particle i (`shifting.rs`); zero for frozen ones.
+    pub fn shift(&self, x: &[f64], props: &[Properties], i: usize) -> [f64; D] {
+        let Some(velocity_scale) = self.config.particle_shifting else {
+            return [0.0; D];
+        };
+        if i >= self.moving {
+            return [0.0; D];
+        }
+        let kernel = &self.config.kernel;
+        let m = self.mass;
+        let h_i = self.h[i];
+        // W(Δp_i, h_i) of the δ⁺-SPH repulsion term, with Δp_i = (m/ρ_i)^{1/d}.
+        let spacing = (m / props[i].rho).powf(1.0 / D as f64);
+        let inverse_w_spacing = 1.0 / kernel.value::<D>(spacing, h_i);
+        let (positions, velocities) = (self.positions(x), self.velocities(x));
+        let mut sum = [0.0; D];
+        for &j in self.neighbors.neighbors_of(i) {
+            let j = j as usize;
+            let Some(pair) = self.pair_of(positions, velocities, i, j) else {
+                continue;
+            };
+            let w_ratio = kernel.value::<D>(pair.r, h_i) * inverse_w_spacing;
+            let weight = shift_weight(m / props[j].rho, w_ratio);
+            for (s, g) in sum.iter_mut().zip(&pair.grad) {
+                *s += weight * g;
+            }
+        }
+        shift_velocity(velocity_scale, h_i, &sum)
     }
 }
 
@@ -231,6 +275,25 @@ pub fn fill_properties<const D: usize>(view: &View<D>, x: &[f64], props: &mut [P
     } else {
         for (i, p) in props.iter_mut().enumerate() {
             *p = view.properties(x, i);
+        }
+    }
+}
+
+/// Pass 1b (particle shifting only): δv of every particle.
+pub fn fill_shifts<const D: usize>(
+    view: &View<D>,
+    x: &[f64],
+    props: &[Properties],
+    shifts: &mut [[f64; D]],
+) {
+    if shifts.len() >= PARALLEL_MIN_PARTICLES {
+        shifts
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, s)| *s = view.shift(x, props, i));
+    } else {
+        for (i, s) in shifts.iter_mut().enumerate() {
+            *s = view.shift(x, props, i);
         }
     }
 }

@@ -7,6 +7,7 @@
 //! | `scheme.density` | `summation` (default) or `continuity` |
 //! | `scheme.artificial_viscosity` | `{ alpha, beta, epsilon }`; absent: off |
 //! | `scheme.background_pressure` | p_b added to the equation of state (default 0; [`SphConfig::background_pressure`]) |
+//! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (continuity only, `density.rs`); absent: off |
 //! | `scheme.particle_shifting` | velocity scale U of the shifting velocity (`shifting.rs`); absent: off |
 //! | `scheme.smoothing_length` | `{ factor = η }`: h_i = η (m/ρ_i)^{1/d} (default η = [`DEFAULT_ETA`]), or `{ fixed = h }` |
 //! | `physics.eos` | `ideal_gas`; `isentropic` (K = p/ρ^γ of the uniform state); `tait` (ρ₀ = ρ and c₀ = √(γ p/ρ) of the uniform state, so that the scene's p is the Tait stiffness ρ₀c₀²/γ) |
@@ -229,7 +230,8 @@ pub fn build_scheme<const D: usize>(scene: &Scene) -> Result<SphScheme<D>, Scene
         .with_viscosity(scene.physics.viscosity)
         .with_gravity(gravity)
         .with_background_pressure(background_pressure)
-        .with_particle_shifting(options.particle_shifting);
+        .with_particle_shifting(options.particle_shifting)
+        .with_density_diffusion(options.density_diffusion);
     config.validate().map_err(error)?;
     let prescribed_density = matches!(scene.initial, InitialCondition::TaylorGreen { .. })
         && density == DensityMethod::Continuity;

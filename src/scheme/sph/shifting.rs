@@ -15,18 +15,23 @@
 //! with Δp_i = V_i^{1/d} the local spacing. The R term repels close pairs (it counters the
 //! pairing instability). So that F stays a pure function of the state, δv is a velocity of the
 //! semi-discrete system rather than a position update after each step (Lind et al. 2012).
-//! Because a particle no longer follows the fluid, its velocity and density are those of the
-//! fluid at a moving point: the ALE terms (Oger et al. 2016)
+//! Because a particle no longer follows the fluid, its velocity is that of the fluid at a
+//! moving point, and the ALE term (Oger et al. 2016) with the first-order consistent gradient
 //!
 //! ```text
-//!     dv_i/dt += (δv_i·∇) v_i ,   dρ_i/dt += δv_i·∇ρ_i ,
-//!     ∇φ_i ≈ Σ_j V_j (φ_j − φ_i) ∇W_ij ,
+//!     dv_i/dt += (δv_i·∇) v_i ,   ∇v_i ≈ Σ_j V_j (v_j − v_i) ⊗ ∇W_ij ,
 //! ```
 //!
-//! are added (the first-order consistent gradient). The shift and these terms are not
-//! antisymmetric pair forces: with shifting, total momentum is conserved only up to the
-//! truncation error. Leapfrog's drift uses the velocities themselves, so a scheme with shifting
-//! offers no leapfrog partition.
+//! is added. With density by continuity the particles carry their mass with the transport
+//! velocity, dρ_i/dt = Σ_j m (ṽ_i − ṽ_j)·∇W_ij with ṽ = v + δv (as the transport-velocity
+//! formulation of Adami, Hu & Adams 2013 does through its summation density), so that m/ρ_i
+//! stays the particle's volume: with the fluid's Dρ/Dt + δv·∇ρ instead, the particle volumes
+//! and ρ drift apart and the error is amplified to c₀² δρ in the pressure, which ruins low-Mach
+//! runs. The shift is computed for every particle in a pass of its own (the continuity term
+//! needs δv_j of the neighbours). The shift and these terms are not antisymmetric pair forces:
+//! with shifting, total momentum is conserved only up to the truncation error. Leapfrog's
+//! drift uses the velocities themselves, so a scheme with shifting offers no leapfrog
+//! partition.
 
 use super::pair::Pair;
 
@@ -36,65 +41,50 @@ pub const PAIR_REPULSION: f64 = 0.2;
 /// 4 = (2h)²/h² × C_fl Ma / (C_fl Ma): the coefficient of U h in δv (see the module doc).
 pub const SHIFT_COEFFICIENT: f64 = 4.0;
 
-/// The per-particle sums of the shift and of the gradients its ALE terms need.
-#[derive(Clone, Copy, Debug)]
-pub struct ShiftSums<const D: usize> {
-    /// Σ_j [1 + R (W_ij/W(Δp))⁴] V_j ∇W_ij.
-    pub shift: [f64; D],
-    /// Σ_j V_j (v_i − v_j) ⊗ ∇W_ij = −∇v_i (row a: component a of v).
-    pub minus_velocity_gradient: [[f64; D]; D],
-    /// Σ_j V_j (ρ_j − ρ_i) ∇W_ij = ∇ρ_i.
-    pub density_gradient: [f64; D],
+/// The weight [1 + R (W_ij/W(Δp))⁴] V_j of neighbour j in the shift sum, from `volume_j` = m/ρ_j
+/// and `w_ratio` = W(r_ij, h_i)/W(Δp_i, h_i).
+#[inline]
+pub fn shift_weight(volume_j: f64, w_ratio: f64) -> f64 {
+    let w2 = w_ratio * w_ratio;
+    volume_j * (1.0 + PAIR_REPULSION * w2 * w2)
 }
 
-impl<const D: usize> Default for ShiftSums<D> {
+/// δv_i = −4 U h_i Σ_j weight_j ∇W_ij from the sum Σ_j weight_j ∇W_ij.
+#[inline]
+pub fn shift_velocity<const D: usize>(velocity_scale: f64, h_i: f64, sum: &[f64; D]) -> [f64; D] {
+    let scale = -SHIFT_COEFFICIENT * velocity_scale * h_i;
+    sum.map(|s| scale * s)
+}
+
+/// Σ_j V_j (v_i − v_j) ⊗ ∇W_ij = −∇v_i (row a: component a of v), for the ALE term.
+#[derive(Clone, Copy, Debug)]
+pub struct MinusVelocityGradient<const D: usize>(pub [[f64; D]; D]);
+
+impl<const D: usize> Default for MinusVelocityGradient<D> {
     fn default() -> Self {
-        Self {
-            shift: [0.0; D],
-            minus_velocity_gradient: [[0.0; D]; D],
-            density_gradient: [0.0; D],
-        }
+        Self([[0.0; D]; D])
     }
 }
 
-impl<const D: usize> ShiftSums<D> {
-    /// Adds neighbour j: `volume_j` = m/ρ_j, `w_ratio` = W(r_ij, h_i)/W(Δp_i, h_i).
+impl<const D: usize> MinusVelocityGradient<D> {
     #[inline]
-    pub fn add(&mut self, pair: &Pair<D>, volume_j: f64, w_ratio: f64, rho_i: f64, rho_j: f64) {
-        let w2 = w_ratio * w_ratio;
-        let weight = volume_j * (1.0 + PAIR_REPULSION * w2 * w2);
-        for k in 0..D {
-            self.shift[k] += weight * pair.grad[k];
-            self.density_gradient[k] += volume_j * (rho_j - rho_i) * pair.grad[k];
-        }
-        for (row, dv) in self.minus_velocity_gradient.iter_mut().zip(&pair.dv) {
+    pub fn add(&mut self, pair: &Pair<D>, volume_j: f64) {
+        for (row, dv) in self.0.iter_mut().zip(&pair.dv) {
             for (g, grad) in row.iter_mut().zip(&pair.grad) {
                 *g += volume_j * dv * grad;
             }
         }
     }
 
-    /// δv_i = −4 U h_i × shift, and adds the ALE terms to the acceleration and density rate.
+    /// Adds (δv·∇)v = −(−∇v)·δv to the acceleration.
     #[inline]
-    pub fn finish(
-        &self,
-        velocity_scale: f64,
-        h_i: f64,
-        acceleration: &mut [f64; D],
-        density_rate: &mut f64,
-    ) -> [f64; D] {
-        let scale = -SHIFT_COEFFICIENT * velocity_scale * h_i;
-        let delta_v: [f64; D] = self.shift.map(|s| scale * s);
-        for (a, row) in acceleration.iter_mut().zip(&self.minus_velocity_gradient) {
+    pub fn add_advection(&self, delta_v: &[f64; D], acceleration: &mut [f64; D]) {
+        for (a, row) in acceleration.iter_mut().zip(&self.0) {
             let mut advection = 0.0;
-            for (g, d) in row.iter().zip(&delta_v) {
+            for (g, d) in row.iter().zip(delta_v) {
                 advection -= g * d;
             }
             *a += advection;
         }
-        for (g, d) in self.density_gradient.iter().zip(&delta_v) {
-            *density_rate += g * d;
-        }
-        delta_v
     }
 }

@@ -146,17 +146,19 @@ fn taylor_green_scene(resolution: usize, shifting: bool) -> Scene {
         format!("scheme.resolution={resolution}"),
         format!("scheme.smoothing_length.fixed={}", 1.0 / resolution as f64),
     ];
-    Scene::from_str_with(
-        Path::new("scenes/taylor_green_sph.toml"),
-        &text,
-        &sets,
-    )
-    .unwrap()
+    Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), &text, &sets).unwrap()
 }
 
 fn taylor_green_2d(c: &mut Criterion) {
     let scene = taylor_green_scene(100, true);
-    bench_case::<2, _>(c, "sph_2d_taylor_green_100x100_rk4", &scene, Rk4::default(), 4, 10);
+    bench_case::<2, _>(
+        c,
+        "sph_2d_taylor_green_100x100_rk4",
+        &scene,
+        Rk4::default(),
+        4,
+        10,
+    );
     let scene = taylor_green_scene(100, false);
     assert!(scene.scheme_options.particle_shifting.is_none());
     bench_case::<2, _>(
@@ -171,7 +173,14 @@ fn taylor_green_2d(c: &mut Criterion) {
         let scheme = build_scheme::<2>(&scene).unwrap();
         Leapfrog::new(scheme.partition().unwrap())
     };
-    bench_case::<2, _>(c, "sph_2d_taylor_green_100x100_leapfrog", &scene, leapfrog, 1, 40);
+    bench_case::<2, _>(
+        c,
+        "sph_2d_taylor_green_100x100_leapfrog",
+        &scene,
+        leapfrog,
+        1,
+        40,
+    );
 }
 
 fn box_3d(c: &mut Criterion) {

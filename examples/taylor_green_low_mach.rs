@@ -55,7 +55,10 @@ fn main() {
             format!("scheme.resolution={resolution}"),
             format!("t_end={t_end}"),
             format!("initial.taylor_green.p0={p0}"),
-            format!("scheme.smoothing_length.fixed={}", H_OVER_SPACING / resolution as f64),
+            format!(
+                "scheme.smoothing_length.fixed={}",
+                H_OVER_SPACING / resolution as f64
+            ),
         ];
         sets.extend(extra.iter().cloned());
         let scene =

@@ -589,7 +589,12 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
         }
         if self.config.particle_shifting.is_some() {
             let mut shifts = std::mem::take(&mut self.shifts);
-            rhs::fill_shifts(&self.view(&self.neighbors), x, &self.properties, &mut shifts);
+            rhs::fill_shifts(
+                &self.view(&self.neighbors),
+                x,
+                &self.properties,
+                &mut shifts,
+            );
             self.shifts = shifts;
         }
         let mut rates = std::mem::take(&mut self.rates);

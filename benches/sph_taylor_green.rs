@@ -24,7 +24,8 @@ use pmol_integrators::SemiDiscreteSystem;
 
 const TAYLOR_GREEN: &str = include_str!("../scenes/taylor_green_sph.toml");
 
-/// A periodic unit cube at rest with the Taylor–Green scene's physics without shifting (so that
+/// A periodic unit cube at rest, Tait γ = 7 with c0 = √(γ p/ρ) = 10 ([initial.uniform] needs
+/// γ > 1), otherwise with the Taylor–Green scene's physics without shifting (so that
 /// leapfrog applies): the pair work of a 3D weakly compressible run (the per-pair cost does not
 /// depend on the velocity field).
 const BOX_3D: &str = r#"
@@ -38,8 +39,8 @@ boundary = "periodic"
 [initial.uniform]
 rho = 1.0
 u = [0.0, 0.0, 0.0]
-p = 100.0
-gamma = 1.0
+p = 14.285714285714286
+gamma = 7.0
 [physics]
 eos = "tait"
 viscosity = { nu = 0.01 }

@@ -71,11 +71,11 @@ pub struct SphConfig<const D: usize> {
     pub positivity_floor: f64,
     /// Verlet skin of the neighbour list as a fraction of the interaction radius.
     pub skin_fraction: f64,
-    /// Background pressure p_b added to the equation of state of every particle, P = P_eos(ρ)
-    /// + p_b (0 by default). A constant adds no force on a regular lattice, but it keeps P > 0
-    /// in a weakly compressible flow whose pressure swings below the reference, where the
-    /// pressure term of eq. 2.5 would otherwise be attractive and particles clump (the
-    /// tensile instability; Swegle et al. 1995, Monaghan 2000). Not combined with walls,
+    /// Background pressure p_b added to the equation of state of every particle,
+    /// P = P_eos(ρ) + p_b (0 by default). A constant adds no force on a regular lattice, but it
+    /// keeps P > 0 in a weakly compressible flow whose pressure swings below the reference,
+    /// where the pressure term of eq. 2.5 would otherwise be attractive and particles clump
+    /// (the tensile instability; Swegle et al. 1995, Monaghan 2000). Not combined with walls,
     /// whose wall state inverts the equation of state itself (`walls.rs`).
     pub background_pressure: f64,
     /// Particle shifting (`shifting.rs`) with this velocity scale U of the flow; `None`: off.

@@ -108,6 +108,9 @@
 //!                                  #   [initial.scalar_riemann] (scheme::kpm::burgers)
 //! # particle_dumps = true          # kpm: write particles_<k>.csv at the output times and
 //!                                  #   particles_final.csv: x, v_x[, v_y, v_z], weight
+//! # background_pressure = 1.0      # sph: p_b added to the equation of state (default 0)
+//! # particle_shifting = 1.0        # sph: shifting velocity δv = −4Uh Σ_j(…)V_j∇W_ij with
+//! #                                # this velocity scale U (Sun et al. 2017); absent = off
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -369,6 +372,10 @@ pub struct SchemeSection {
     pub law: Option<String>,
     /// kpm: also write particles_<k>.csv / particles_final.csv (x, v…, weight per particle).
     pub particle_dumps: Option<bool>,
+    /// sph: background pressure p_b added to the equation of state (default 0).
+    pub background_pressure: Option<f64>,
+    /// sph: particle shifting with this velocity scale U of the flow; absent = off.
+    pub particle_shifting: Option<f64>,
 }
 
 /// `fluid_box = { lo = [..], hi = [..] }`.
@@ -439,6 +446,8 @@ impl SchemeSection {
         add(self.omega.is_some(), "omega");
         add(self.law.is_some(), "law");
         add(self.particle_dumps.is_some(), "particle_dumps");
+        add(self.background_pressure.is_some(), "background_pressure");
+        add(self.particle_shifting.is_some(), "particle_shifting");
         keys
     }
 }

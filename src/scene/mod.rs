@@ -35,6 +35,8 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "smoothing_length",
             "energy",
             "fluid_box",
+            "background_pressure",
+            "particle_shifting",
             "density_diffusion",
         ],
         "fvpm" => &[

@@ -78,6 +78,15 @@ pub struct SphConfig<const D: usize> {
     pub initial_density: InitialDensity,
     /// Which form of eq. 2.7 [`DensityMethod::Continuity`] integrates.
     pub continuity_form: ContinuityForm,
+    /// Background pressure p_b added to the equation of state of every particle,
+    /// P = P_eos(ρ) + p_b (0 by default). A constant adds no force on a regular lattice, but it
+    /// keeps P > 0 in a weakly compressible flow whose pressure swings below the reference,
+    /// where the pressure term of eq. 2.5 would otherwise be attractive and particles clump
+    /// (the tensile instability; Swegle et al. 1995, Monaghan 2000). Not combined with walls,
+    /// whose wall state inverts the equation of state itself (`walls.rs`).
+    pub background_pressure: f64,
+    /// Particle shifting (`shifting.rs`) with this velocity scale U of the flow; `None`: off.
+    pub particle_shifting: Option<f64>,
     /// δ of the density diffusion term (`density_diffusion.rs`) added to the continuity
     /// equation; `None`: not evaluated.
     pub density_diffusion: Option<f64>,
@@ -119,10 +128,15 @@ pub enum SphError {
     InvalidSmoothingLength(f64),
     InvalidArtificialViscosity(ArtificialViscosity),
     InvalidViscosity(f64),
-    InvalidDensityDiffusion(f64),
     InvalidGravity(Vec<f64>),
     InvalidFloor(f64),
     InvalidSkin(f64),
+    /// A background pressure that is not finite, or not zero with walls.
+    InvalidBackgroundPressure(f64),
+    /// A density-diffusion δ that is not finite and positive, or density by summation.
+    InvalidDensityDiffusion(f64),
+    /// A particle-shifting velocity scale that is not finite and positive.
+    InvalidShiftingVelocity(f64),
     /// An axis flagged both periodic and wall.
     WallOnPeriodicAxis(usize),
     /// No moving particle, or a mass that is not positive.
@@ -172,13 +186,21 @@ impl fmt::Display for SphError {
                 av.alpha, av.beta, av.epsilon
             ),
             Self::InvalidViscosity(nu) => write!(f, "viscosity nu = {nu} must be finite and ≥ 0"),
-            Self::InvalidDensityDiffusion(d) => write!(
-                f,
-                "density_diffusion δ = {d} must be finite and ≥ 0 (and needs density by continuity)"
-            ),
             Self::InvalidGravity(g) => write!(f, "gravity {g:?} must be finite"),
             Self::InvalidFloor(v) => write!(f, "positivity floor = {v} must be finite and > 0"),
             Self::InvalidSkin(v) => write!(f, "skin fraction = {v} must be finite and ≥ 0"),
+            Self::InvalidDensityDiffusion(d) => write!(
+                f,
+                "density diffusion delta = {d} must be finite and > 0, with density = continuity"
+            ),
+            Self::InvalidShiftingVelocity(u) => write!(
+                f,
+                "particle shifting velocity scale = {u} must be finite and > 0"
+            ),
+            Self::InvalidBackgroundPressure(v) => write!(
+                f,
+                "background pressure = {v} must be finite, and 0 when the box has walls"
+            ),
             Self::WallOnPeriodicAxis(axis) => {
                 write!(f, "axis {axis} cannot be both periodic and a wall")
             }
@@ -239,6 +261,8 @@ impl<const D: usize> SphConfig<D> {
             energy_form: EnergyForm::Symmetric,
             initial_density: InitialDensity::Summation,
             continuity_form: ContinuityForm::Mass,
+            background_pressure: 0.0,
+            particle_shifting: None,
             density_diffusion: None,
         };
         config.validate()?;
@@ -274,11 +298,6 @@ impl<const D: usize> SphConfig<D> {
                 return Err(SphError::InvalidArtificialViscosity(av));
             }
         }
-        if let Some(delta) = self.density_diffusion {
-            if !(delta.is_finite() && delta >= 0.0) {
-                return Err(SphError::InvalidDensityDiffusion(delta));
-            }
-        }
         if let Some(nu) = self.viscosity {
             if !(nu.is_finite() && nu >= 0.0) {
                 return Err(SphError::InvalidViscosity(nu));
@@ -294,6 +313,20 @@ impl<const D: usize> SphConfig<D> {
         }
         if !(self.skin_fraction.is_finite() && self.skin_fraction >= 0.0) {
             return Err(SphError::InvalidSkin(self.skin_fraction));
+        }
+        let p_b = self.background_pressure;
+        if !p_b.is_finite() || (p_b != 0.0 && self.walls.contains(&true)) {
+            return Err(SphError::InvalidBackgroundPressure(p_b));
+        }
+        if let Some(d) = self.density_diffusion {
+            if !(d.is_finite() && d > 0.0) || self.density != DensityMethod::Continuity {
+                return Err(SphError::InvalidDensityDiffusion(d));
+            }
+        }
+        if let Some(u) = self.particle_shifting {
+            if !(u.is_finite() && u > 0.0) {
+                return Err(SphError::InvalidShiftingVelocity(u));
+            }
         }
         Ok(())
     }
@@ -313,6 +346,21 @@ impl<const D: usize> SphConfig<D> {
         self
     }
 
+    pub fn with_background_pressure(mut self, p_b: f64) -> Self {
+        self.background_pressure = p_b;
+        self
+    }
+
+    pub fn with_particle_shifting(mut self, velocity_scale: Option<f64>) -> Self {
+        self.particle_shifting = velocity_scale;
+        self
+    }
+
+    pub fn with_density_diffusion(mut self, delta: Option<f64>) -> Self {
+        self.density_diffusion = delta;
+        self
+    }
+
     pub fn with_gravity(mut self, g: Option<[f64; D]>) -> Self {
         self.gravity = g;
         self
@@ -320,11 +368,6 @@ impl<const D: usize> SphConfig<D> {
 
     pub fn with_energy_form(mut self, form: EnergyForm) -> Self {
         self.energy_form = form;
-        self
-    }
-
-    pub fn with_density_diffusion(mut self, delta: Option<f64>) -> Self {
-        self.density_diffusion = delta;
         self
     }
 

@@ -28,6 +28,7 @@
 //! | thermal energy, symmetric form (2.8) | `thermal_energy.rs` |
 //! | equations of state | `eos.rs` |
 //! | physical viscosity (Morris et al. 1997) | `viscosity.rs` |
+//! | particle shifting as a transport velocity (Sun et al. 2017) | `shifting.rs` |
 //! | gravity | `gravity.rs` |
 //! | walls: Adami boundary particles | `walls.rs` |
 //! | rigid bodies moved by the fluid (FSI) | `bodies/` |
@@ -76,6 +77,7 @@ mod pair;
 mod particles;
 mod rhs;
 mod scene;
+mod shifting;
 mod sparsity;
 mod thermal_energy;
 mod timestep;
@@ -102,8 +104,9 @@ use pmol_integrators::{
 };
 use rhs::{Properties, Rates, View};
 
-/// Interaction radius = support·max h × this, so that a moderate growth of h does not force a
-/// new list every step.
+/// Interaction radius = support·max h × this with a variable h, so that a moderate growth of h
+/// does not force a new list every step (with a fixed h the radius is support·h: headroom
+/// would only add list entries whose terms vanish).
 const CUTOFF_HEADROOM: f64 = 1.2;
 
 /// Fixed-point iterations of the initial summation density with variable h.
@@ -142,7 +145,12 @@ pub struct SphScheme<const D: usize> {
     reported_builds: u64,
     properties: Vec<Properties>,
     rates: Vec<Rates<D>>,
+    /// Shifting velocities of every particle (empty without particle shifting).
+    shifts: Vec<[f64; D]>,
     scratch: Vec<f64>,
+    /// Whether `rates` holds the rates of a right-hand side (read by the force condition of
+    /// the stable step, `timestep.rs`).
+    rates_evaluated: bool,
     effect_counts: Vec<(String, u64)>,
     initial: Vec<f64>,
 }
@@ -214,7 +222,13 @@ impl<const D: usize> SphScheme<D> {
             reported_builds: 0,
             properties: vec![Properties::default(); n],
             rates: vec![Rates::default(); particles.moving],
+            shifts: if config.particle_shifting.is_some() {
+                vec![[0.0; D]; n]
+            } else {
+                Vec::new()
+            },
             scratch: vec![0.0; layout.len()],
+            rates_evaluated: false,
             effect_counts: EFFECT_NAMES.iter().map(|s| (s.to_string(), 0)).collect(),
             initial: Vec::new(),
             particles,
@@ -327,6 +341,7 @@ impl<const D: usize> SphScheme<D> {
             moving: self.moving,
             h: &self.h,
             prescribed_density: &self.particles.densities,
+            shifts: &self.shifts,
         }
     }
 
@@ -338,7 +353,11 @@ impl<const D: usize> SphScheme<D> {
     /// built at the initial positions.
     fn replace_list(&mut self) -> Result<(), SphError> {
         let h_max = self.h.iter().copied().fold(0.0, f64::max);
-        let cutoff = self.config.kernel.support() * h_max * CUTOFF_HEADROOM;
+        let headroom = match self.config.smoothing_length {
+            SmoothingLength::Fixed(_) => 1.0,
+            SmoothingLength::Variable { .. } => CUTOFF_HEADROOM,
+        };
+        let cutoff = self.config.kernel.support() * h_max * headroom;
         let positions = if self.initial.is_empty() {
             self.particles.positions.clone()
         } else {
@@ -555,11 +574,23 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
             dxdt.fill(f64::NAN);
             return;
         }
+        if self.config.particle_shifting.is_some() {
+            let mut shifts = std::mem::take(&mut self.shifts);
+            rhs::fill_shifts(
+                &self.view(&self.neighbors),
+                x,
+                &self.properties,
+                &mut shifts,
+            );
+            self.shifts = shifts;
+        }
         let mut rates = std::mem::take(&mut self.rates);
         rhs::fill_rates(&self.view(&self.neighbors), x, &self.properties, &mut rates);
-        rhs::write_derivative(self.layout, self.moving, x, &rates, dxdt);
+        let shifting = self.config.particle_shifting.is_some();
+        rhs::write_derivative(self.layout, self.moving, shifting, x, &rates, dxdt);
         particles::drift_frozen(self.layout, self.moving, x, dxdt);
         self.rates = rates;
+        self.rates_evaluated = true;
         let enabled = self.enabled_effects();
         for (count, on) in self.effect_counts.iter_mut().zip(enabled) {
             if on {
@@ -576,8 +607,12 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
         self.sparsity_pattern().ok()
     }
 
-    /// Positions drift with the velocities (seed eq. 2.4).
+    /// Positions drift with the velocities (seed eq. 2.4); none with particle shifting, whose
+    /// positions drift with v + δv (`shifting.rs`).
     fn partition(&self) -> Option<Partition> {
+        if self.config.particle_shifting.is_some() {
+            return None;
+        }
         let v = self.layout.velocities();
         Some(Partition {
             drift: 0..v,
@@ -701,7 +736,9 @@ impl<const D: usize> Scheme for SphScheme<D> {
             let u = self.layout.energies().map_or(0.0, |o| x[o + i]);
             fields.volume.push(self.mass / rho_i);
             fields.rho.push(rho_i);
-            fields.p.push(self.config.eos.pressure(rho_i, u));
+            fields
+                .p
+                .push(self.config.eos.pressure(rho_i, u) + self.config.background_pressure);
             fields.e.push(self.internal_energy(x, rho_i, i));
         }
         fields
@@ -750,6 +787,12 @@ impl<const D: usize> Scheme for SphScheme<D> {
         }
         if self.config.gravity.is_some() {
             effects.push("gravity".to_string());
+        }
+        if self.config.density_diffusion.is_some() {
+            effects.push("density_diffusion".to_string());
+        }
+        if self.config.particle_shifting.is_some() {
+            effects.push("particle_shifting".to_string());
         }
         effects
     }

@@ -15,6 +15,8 @@ pub struct Pair<const D: usize> {
     pub dx: [f64; D],
     /// |x_i − x_j|².
     pub r2: f64,
+    /// |x_i − x_j|.
+    pub r: f64,
     /// v_i − v_j.
     pub dv: [f64; D],
     /// ∇W_ij (symmetrised).
@@ -44,11 +46,18 @@ impl<const D: usize> Pair<D> {
         }
         let r = r2.sqrt();
         let g_i = kernel.gradient::<D>(&dx, r, h_i);
-        let g_j = kernel.gradient::<D>(&dx, r, h_j);
-        let grad = std::array::from_fn(|k| 0.5 * (g_i[k] + g_j[k]));
+        // Equal smoothing lengths (always so with a fixed h): ½(g + g) = g exactly, so the
+        // second evaluation is skipped without changing a bit.
+        let grad = if h_i == h_j {
+            g_i
+        } else {
+            let g_j = kernel.gradient::<D>(&dx, r, h_j);
+            std::array::from_fn(|k| 0.5 * (g_i[k] + g_j[k]))
+        };
         Some(Self {
             dx,
             r2,
+            r,
             dv,
             grad,
             dv_dot_grad: dot(&dv, &grad),

@@ -13,7 +13,9 @@ use super::density_diffusion::diffusion_rate;
 use super::gravity::add_gravity;
 use super::momentum::{add_pressure_force, pressure_over_rho_squared};
 use super::pair::Pair;
+use super::shifting::{shift_velocity, shift_weight, MinusVelocityGradient};
 use super::viscosity::{add_viscous_force, morris_factor};
+use crate::kernel::Kernel;
 use crate::neighbors::{Domain, NeighborList};
 
 /// Particles from which the passes run in parallel (below, the rayon overhead dominates).
@@ -72,12 +74,14 @@ pub struct Properties {
     pub pressure_over_rho2: f64,
 }
 
-/// dv/dt, dρ/dt, du/dt of one particle.
+/// dv/dt, dρ/dt, du/dt of one particle, and its shifting velocity δv (zero without
+/// particle shifting, `shifting.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rates<const D: usize> {
     pub acceleration: [f64; D],
     pub density: f64,
     pub energy: f64,
+    pub shift: [f64; D],
 }
 
 impl<const D: usize> Default for Rates<D> {
@@ -86,6 +90,7 @@ impl<const D: usize> Default for Rates<D> {
             acceleration: [0.0; D],
             density: 0.0,
             energy: 0.0,
+            shift: [0.0; D],
         }
     }
 }
@@ -101,6 +106,9 @@ pub struct View<'a, const D: usize> {
     pub h: &'a [f64],
     /// Prescribed densities (used for frozen particles under summation).
     pub prescribed_density: &'a [f64],
+    /// Shifting velocities δv of every particle (filled by [`fill_shifts`] before the rates;
+    /// read only with particle shifting).
+    pub shifts: &'a [[f64; D]],
 }
 
 impl<const D: usize> View<'_, D> {
@@ -131,7 +139,7 @@ impl<const D: usize> View<'_, D> {
         // max() maps a NaN to the floor (see the field's documentation).
         let rho = raw.max(self.config.positivity_floor);
         let u = self.layout.energies().map_or(0.0, |o| x[o + i].max(0.0));
-        let pressure = self.config.eos.pressure(rho, u);
+        let pressure = self.config.eos.pressure(rho, u) + self.config.background_pressure;
         Properties {
             rho,
             pressure,
@@ -143,8 +151,18 @@ impl<const D: usize> View<'_, D> {
     /// The pair (i, j) at state x, or `None` beyond the kernel support.
     #[inline]
     pub fn pair(&self, x: &[f64], i: usize, j: usize) -> Option<Pair<D>> {
-        let positions = self.positions(x);
-        let velocities = self.velocities(x);
+        self.pair_of(self.positions(x), self.velocities(x), i, j)
+    }
+
+    /// [`pair`](Self::pair) from the position and velocity views of the state.
+    #[inline]
+    fn pair_of(
+        &self,
+        positions: &[[f64; D]],
+        velocities: &[[f64; D]],
+        i: usize,
+        j: usize,
+    ) -> Option<Pair<D>> {
         let dx = self.domain.displacement(&positions[i], &positions[j]);
         let dv = std::array::from_fn(|k| velocities[i][k] - velocities[j][k]);
         Pair::new(&self.config.kernel, dx, dv, self.h[i], self.h[j])
@@ -160,12 +178,20 @@ impl<const D: usize> View<'_, D> {
         let m = self.mass;
         let p_i = &props[i];
         let mut out = Rates::<D>::default();
+        let shifting = self.config.particle_shifting.is_some();
+        let density_diffusion = self.config.density_diffusion;
+        let delta_v_i = if shifting { self.shifts[i] } else { [0.0; D] };
+        let mut minus_velocity_gradient = MinusVelocityGradient::<D>::default();
+        let (positions, velocities) = (self.positions(x), self.velocities(x));
         for &j in self.neighbors.neighbors_of(i) {
             let j = j as usize;
-            let Some(pair) = self.pair(x, i, j) else {
+            let Some(pair) = self.pair_of(positions, velocities, i, j) else {
                 continue;
             };
             let p_j = &props[j];
+            if shifting {
+                minus_velocity_gradient.add(&pair, m / p_j.rho);
+            }
             let pi = match av {
                 Some(av) => av.pi(
                     &pair,
@@ -187,7 +213,13 @@ impl<const D: usize> View<'_, D> {
                     ContinuityForm::Mass => continuity_rate(m, &pair),
                     ContinuityForm::Volume => continuity_rate_volume(m, p_i.rho, p_j.rho, &pair),
                 };
-                if let Some(delta) = self.config.density_diffusion {
+                if shifting {
+                    let delta_v_j = &self.shifts[j];
+                    for k in 0..D {
+                        out.density += m * (delta_v_i[k] - delta_v_j[k]) * pair.grad[k];
+                    }
+                }
+                if let Some(delta) = density_diffusion {
                     let c = 0.5 * (p_i.sound_speed + p_j.sound_speed);
                     out.density += diffusion_rate(delta, m, p_i.rho, p_j.rho, c, &pair);
                 }
@@ -203,7 +235,41 @@ impl<const D: usize> View<'_, D> {
         if let Some(g) = &self.config.gravity {
             add_gravity(&mut out.acceleration, g);
         }
+        if shifting {
+            minus_velocity_gradient.add_advection(&delta_v_i, &mut out.acceleration);
+            out.shift = delta_v_i;
+        }
         out
+    }
+
+    /// The shifting velocity δv_i of moving particle i (`shifting.rs`); zero for frozen ones.
+    pub fn shift(&self, x: &[f64], props: &[Properties], i: usize) -> [f64; D] {
+        let Some(velocity_scale) = self.config.particle_shifting else {
+            return [0.0; D];
+        };
+        if i >= self.moving {
+            return [0.0; D];
+        }
+        let kernel = &self.config.kernel;
+        let m = self.mass;
+        let h_i = self.h[i];
+        // W(Δp_i, h_i) of the δ⁺-SPH repulsion term, with Δp_i = (m/ρ_i)^{1/d}.
+        let spacing = (m / props[i].rho).powf(1.0 / D as f64);
+        let inverse_w_spacing = 1.0 / kernel.value::<D>(spacing, h_i);
+        let (positions, velocities) = (self.positions(x), self.velocities(x));
+        let mut sum = [0.0; D];
+        for &j in self.neighbors.neighbors_of(i) {
+            let j = j as usize;
+            let Some(pair) = self.pair_of(positions, velocities, i, j) else {
+                continue;
+            };
+            let w_ratio = kernel.value::<D>(pair.r, h_i) * inverse_w_spacing;
+            let weight = shift_weight(m / props[j].rho, w_ratio);
+            for (s, g) in sum.iter_mut().zip(&pair.grad) {
+                *s += weight * g;
+            }
+        }
+        shift_velocity(velocity_scale, h_i, &sum)
     }
 }
 
@@ -217,6 +283,25 @@ pub fn fill_properties<const D: usize>(view: &View<D>, x: &[f64], props: &mut [P
     } else {
         for (i, p) in props.iter_mut().enumerate() {
             *p = view.properties(x, i);
+        }
+    }
+}
+
+/// Pass 1b (particle shifting only): δv of every particle.
+pub fn fill_shifts<const D: usize>(
+    view: &View<D>,
+    x: &[f64],
+    props: &[Properties],
+    shifts: &mut [[f64; D]],
+) {
+    if shifts.len() >= PARALLEL_MIN_PARTICLES {
+        shifts
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, s)| *s = view.shift(x, props, i));
+    } else {
+        for (i, s) in shifts.iter_mut().enumerate() {
+            *s = view.shift(x, props, i);
         }
     }
 }
@@ -240,17 +325,25 @@ pub fn fill_rates<const D: usize>(
     }
 }
 
-/// Writes dX/dt: positions drift with the velocities (seed eq. 2.4), then the rates; frozen
-/// particles get zero derivatives.
+/// Writes dX/dt: positions drift with the velocities (seed eq. 2.4; plus the shifting
+/// velocity when `shifting`), then the rates; frozen particles get zero derivatives.
 pub fn write_derivative<const D: usize>(
     layout: Layout,
     moving: usize,
+    shifting: bool,
     x: &[f64],
     rates: &[Rates<D>],
     dxdt: &mut [f64],
 ) {
     let v = layout.velocities();
     dxdt[..moving * D].copy_from_slice(&x[v..v + moving * D]);
+    if shifting {
+        for (i, r) in rates.iter().enumerate() {
+            for (d, s) in dxdt[i * D..(i + 1) * D].iter_mut().zip(&r.shift) {
+                *d += s;
+            }
+        }
+    }
     dxdt[moving * D..v].fill(0.0);
     for (i, r) in rates.iter().enumerate() {
         dxdt[v + i * D..v + (i + 1) * D].copy_from_slice(&r.acceleration);

@@ -6,6 +6,9 @@
 //! | `scheme.kernel` | a [`KernelKind`] name (default `cubic_spline`) |
 //! | `scheme.density` | `summation` (default), `continuity` (seed eq. 2.7) or `continuity_volume` (ρ_i Σ_j (m/ρ_j) v_ij·∇W_ij, [`ContinuityForm::Volume`]) |
 //! | `scheme.artificial_viscosity` | `{ alpha, beta, epsilon }`; absent: off |
+//! | `scheme.background_pressure` | p_b added to the equation of state (default 0; [`SphConfig::background_pressure`]) |
+//! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (continuity only, `density.rs`); absent: off |
+//! | `scheme.particle_shifting` | velocity scale U of the shifting velocity (`shifting.rs`); absent: off |
 //! | `scheme.smoothing_length` | `{ factor = η }`: h_i = η (m/ρ_i)^{1/d} (default η = [`DEFAULT_ETA`]), or `{ fixed = h }` |
 //! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009, `density_diffusion.rs`), continuity only; absent: off |
 //! | `scheme.energy` | `symmetric` (default) or `one_sided` form of seed eq. 2.8 ([`EnergyForm`]) |
@@ -169,6 +172,7 @@ pub(super) fn config_and_particles<const D: usize>(
             Some((lo_box, hi_box))
         }
     };
+    let background_pressure = options.background_pressure.unwrap_or(0.0);
     let gamma = scene.initial.gamma();
     let per_unit_length = scene.scheme.resolution;
     let h_estimate = |spacing: f64| match smoothing_length {
@@ -237,9 +241,11 @@ pub(super) fn config_and_particles<const D: usize>(
             (eos, set)
         }
         // The Taylor–Green vortex: a lattice with the exact velocity field on the periodic unit
-        // square, weakly compressible with ρ0 = ρ and c0 = √(γ p0/ρ) (Ma = U/c0 set by p0). The
-        // particles start at uniform density, so the initial pressure is the background one;
-        // the O(ρU²) pressure field of the vortex builds up in the first acoustic times.
+        // square, weakly compressible with ρ0 = ρ and c0 = √(γ p0/ρ) (Ma = U/c0 set by p0). With
+        // density by continuity the particles start at the density whose Tait pressure is the
+        // exact variation p − p0 (the scene's background pressure, if any, is a constant on
+        // top); by summation they start at uniform density and the O(ρU²) pressure field
+        // builds up through acoustic waves in the first acoustic times.
         InitialCondition::TaylorGreen { rho, p0, .. } => {
             if scene.physics.eos != "tait" {
                 return Err(error("[initial.taylor_green] needs eos = \"tait\""));
@@ -257,9 +263,14 @@ pub(super) fn config_and_particles<const D: usize>(
                 c0: (gamma * p0 / rho).sqrt(),
                 gamma,
             };
-            let set = ParticleSet::lattice(lo, hi, per_unit_length, [false; D], 0.0, |x| {
+            let mut set = ParticleSet::lattice(lo, hi, per_unit_length, [false; D], 0.0, |x| {
                 scene.initial.primitive(x)
             });
+            for (density, &p) in set.densities.iter_mut().zip(&set.pressures) {
+                *density = eos
+                    .density_at_pressure(p - p0)
+                    .ok_or_else(|| error(format!("no density has pressure {p}")))?;
+            }
             (eos, set)
         }
         // The radially symmetric problems and the entropy wave on a lattice (equal spacing,
@@ -307,6 +318,10 @@ pub(super) fn config_and_particles<const D: usize>(
         Some(g) => Some(<[f64; D]>::try_from(g.as_slice()).map_err(|_| shape())?),
         None => None,
     };
+    // Taylor–Green by continuity starts from the densities of its exact pressure field (the
+    // lattice's densities above), as a fluid box starts from the prescribed state.
+    let prescribed_density = matches!(scene.initial, InitialCondition::TaylorGreen { .. })
+        && density == DensityMethod::Continuity;
     let config = SphConfig::new(lo, hi, periodic, kernel, density, eos, smoothing_length)
         .map_err(error)?
         .with_artificial_viscosity(artificial_viscosity)
@@ -316,7 +331,9 @@ pub(super) fn config_and_particles<const D: usize>(
         .with_energy_form(energy_form)
         .with_continuity_form(continuity_form)
         .with_density_diffusion(options.density_diffusion)
-        .with_initial_density(if fluid_box.is_some() {
+        .with_background_pressure(background_pressure)
+        .with_particle_shifting(options.particle_shifting)
+        .with_initial_density(if fluid_box.is_some() || prescribed_density {
             InitialDensity::Prescribed
         } else {
             InitialDensity::Summation

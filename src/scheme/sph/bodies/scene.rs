@@ -65,6 +65,12 @@ pub fn build_coupled<const D: usize>(scene: &Scene) -> Result<SphWithBodies<D>, 
     if !matches!(scene.initial, InitialCondition::Uniform { .. }) {
         return Err(error("[[bodies]] need [initial.uniform] (a lattice)"));
     }
+    if scene.scheme_options.particle_shifting.is_some() {
+        return Err(error(
+            "[[bodies]] cannot be combined with scheme.particle_shifting (the coupled \
+             right-hand side has no shift pass)",
+        ));
+    }
     let (config, particles) = config_and_particles::<D>(scene)?;
     let mut particles = retain_moving(particles, |x| {
         scene.bodies.iter().all(|b| depth_in(b, x) <= 0.0)

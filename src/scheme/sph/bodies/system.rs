@@ -1,6 +1,7 @@
 //! [`SphWithBodies`] as a semi-discrete system and a scheme (see the module documentation of
 //! [`super`] for the state layout and the equations).
 
+use super::super::particles::drift_frozen;
 use super::super::rhs::{fill_rates, write_derivative};
 use super::coupling::{BodyLoad, FREE_BODY_PASSES};
 use super::rigid::{rotate, Motion, RigidBody};
@@ -86,13 +87,16 @@ impl<const D: usize> SemiDiscreteSystem for SphWithBodies<D> {
             &sph.properties,
             &mut rates,
         );
+        // Particle shifting is refused with bodies (`scene.rs`), so no shift pass and `false`.
         write_derivative(
             sph.layout,
             sph.moving,
+            false,
             &self.placed,
             &rates,
             &mut self.placed_rate,
         );
+        drift_frozen(sph.layout, sph.moving, &self.placed, &mut self.placed_rate);
         sph.rates = rates;
         let enabled = sph.enabled_effects();
         for (count, on) in sph.effect_counts.iter_mut().zip(enabled) {

@@ -1,7 +1,6 @@
 //! [`SphWithBodies`] as a semi-discrete system and a scheme (see the module documentation of
 //! [`super`] for the state layout and the equations).
 
-use super::super::particles::drift_frozen;
 use super::super::rhs::{fill_rates, write_derivative};
 use super::coupling::{BodyLoad, FREE_BODY_PASSES};
 use super::rigid::{rotate, Motion, RigidBody};
@@ -88,6 +87,9 @@ impl<const D: usize> SemiDiscreteSystem for SphWithBodies<D> {
             &mut rates,
         );
         // Particle shifting is refused with bodies (`scene.rs`), so no shift pass and `false`.
+        // Frozen particles do not drift here (`particles::drift_frozen` of the plain scheme):
+        // the body particles are placed from the body state, and the buffers of a uniform
+        // [initial] at rest (the only lattice bodies accept) have no velocity to drift with.
         write_derivative(
             sph.layout,
             sph.moving,
@@ -96,7 +98,6 @@ impl<const D: usize> SemiDiscreteSystem for SphWithBodies<D> {
             &rates,
             &mut self.placed_rate,
         );
-        drift_frozen(sph.layout, sph.moving, &self.placed, &mut self.placed_rate);
         sph.rates = rates;
         let enabled = sph.enabled_effects();
         for (count, on) in sph.effect_counts.iter_mut().zip(enabled) {

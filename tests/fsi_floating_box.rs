@@ -26,6 +26,13 @@
 //! The measured draft is η − y_b(t), with y_b(t) the box bottom from the body's state (exact),
 //! averaged over the second half of the run (the box heaves about its equilibrium, damped only
 //! by the fluid's artificial viscosity α = 0.1 and δ-SPH diffusion: no body damping).
+//! Rotation and horizontal drift are locked (`fixed = ["x", "angle"]`): only heave is tested.
+//!
+//! The surface measured from the particles beside the box (highest particle centre per
+//! lattice column + half a spacing) lies ≈ 0.005 above η, so the draft measured from it is
+//! ≈ 2.3 % larger than Archimedes'. That offset is the SPH free surface, not the body: the
+//! box-free tank of scenes/hydrostatic_tank_free_surface_sph.toml, measured the same way, reads
+//! 0.997–1.002 against its mass-derived level 0.9951 (same spacing 0.05). The test prints it.
 
 use std::path::Path;
 
@@ -39,6 +46,10 @@ struct Monitor {
     system: SphWithBodies<2>,
     half_height: f64,
     bottoms: Vec<(f64, f64)>,
+    /// Per output: mean over the particle columns beside the box (within 0.2 of its sides) of
+    /// the highest fluid particle centre, plus half a spacing (the fill level of the lattice).
+    surfaces: Vec<(f64, f64)>,
+    spacing: f64,
     deepest: f64,
 }
 
@@ -48,6 +59,20 @@ impl Observer for Monitor {
         self.bottoms
             .push((t, body.position.linear[1] - self.half_height));
         self.deepest = self.deepest.max(self.system.deepest_fluid_particle(x, 0).0);
+        let columns = (0.2 / self.spacing).round() as usize;
+        let mut tops = vec![f64::NEG_INFINITY; 2 * columns];
+        let (centre, half_width) = (body.position.linear[0], 0.2);
+        let positions = x[..2 * self.system.sph().moving()].as_chunks::<2>().0;
+        for p in positions {
+            let beside = (p[0] - centre).abs() - half_width;
+            if beside > 0.0 && beside < 0.2 {
+                let column =
+                    (beside / self.spacing) as usize + if p[0] > centre { columns } else { 0 };
+                tops[column.min(2 * columns - 1)] = tops[column.min(2 * columns - 1)].max(p[1]);
+            }
+        }
+        let level = tops.iter().sum::<f64>() / tops.len() as f64 + 0.5 * self.spacing;
+        self.surfaces.push((t, level));
         Ok(())
     }
 }
@@ -63,6 +88,7 @@ struct Outcome {
     archimedes: f64,
     archimedes_incompressible: f64,
     surface: f64,
+    measured_surface: f64,
     amplitude: f64,
     deepest_in_gaps: f64,
     angle: f64,
@@ -94,6 +120,8 @@ fn floating_box(t_end: f64) -> Outcome {
         system: system.clone(),
         half_height: 0.5 * h_b,
         bottoms: Vec::new(),
+        surfaces: Vec::new(),
+        spacing: 1.0 / scene.scheme.resolution as f64,
         deepest: f64::NEG_INFINITY,
     };
     run(&mut system, &mut x, &cfg, &mut monitor).unwrap();
@@ -103,14 +131,21 @@ fn floating_box(t_end: f64) -> Outcome {
         .filter(|(t, _)| *t >= 0.5 * t_end)
         .map(|(_, y)| surface - y)
         .collect();
+    let surfaces: Vec<f64> = monitor
+        .surfaces
+        .iter()
+        .filter(|(t, _)| *t >= 0.5 * t_end)
+        .map(|(_, s)| *s)
+        .collect();
+    let measured_surface = surfaces.iter().sum::<f64>() / surfaces.len() as f64;
     let draft = late.iter().sum::<f64>() / late.len() as f64;
     let amplitude = late.iter().map(|d| (d - draft).abs()).fold(0.0, f64::max);
-    eprintln!("draft(t): {:?}", monitor.bottoms.iter().step_by(10).map(|(t, y)| (*t, surface - y)).collect::<Vec<_>>());
     Outcome {
         draft,
         archimedes,
         archimedes_incompressible: rho_b / rho0 * h_b,
         surface,
+        measured_surface,
         amplitude,
         deepest_in_gaps: monitor.deepest / system.bodies()[0].gap,
         angle: system.body_state(&x, 0).position.angular,
@@ -123,16 +158,47 @@ fn floating_box_draft_matches_archimedes_within_two_percent() {
     let error = (o.draft - o.archimedes).abs() / o.archimedes;
     let error0 = (o.draft - o.archimedes_incompressible).abs() / o.archimedes_incompressible;
     eprintln!(
-        "floating box: surface η = {:.6}, mean draft {:.6} (±{:.2e} over the second half), \
+        "measured surface beside the box {:.6} (reference η {:.6}): draft from it {:.6}",
+        o.measured_surface,
+        o.surface,
+        o.draft + o.measured_surface - o.surface
+    );
+    eprintln!(
+        "floating box: surface η = {:.6}, mean draft {:.9} (±{:.2e} over the second half), \
          Archimedes {:.6} (Tait) / {:.6} (ρ_b h_b/ρ₀): relative error {error:.3e} / {error0:.3e}; \
          deepest fluid particle {:.3} gaps into the box; angle {}",
-        o.surface, o.draft, o.amplitude, o.archimedes, o.archimedes_incompressible,
-        o.deepest_in_gaps, o.angle
+        o.surface,
+        o.draft,
+        o.amplitude,
+        o.archimedes,
+        o.archimedes_incompressible,
+        o.deepest_in_gaps,
+        o.angle
     );
-    assert!(error < 0.02, "draft {} vs Archimedes {}", o.draft, o.archimedes);
-    assert!(error0 < 0.02, "draft {} vs ρ_b h_b/ρ₀ {}", o.draft, o.archimedes_incompressible);
+    assert!(
+        error < 0.02,
+        "draft {} vs Archimedes {}",
+        o.draft,
+        o.archimedes
+    );
+    assert!(
+        error0 < 0.02,
+        "draft {} vs ρ_b h_b/ρ₀ {}",
+        o.draft,
+        o.archimedes_incompressible
+    );
     // No fluid particle entered the box (its boundary layer starts one gap below the surface).
     assert!(o.deepest_in_gaps < 1.0, "{}", o.deepest_in_gaps);
     // The rotation is locked.
     assert_eq!(o.angle, 0.0);
+    // Regression pin, ±1e-5 relative.
+    assert!(
+        (o.draft - FLOATING_BOX_DRAFT).abs() < 1e-5 * FLOATING_BOX_DRAFT,
+        "{:.9}",
+        o.draft
+    );
 }
+
+/// Mean draft over t ∈ [4, 8] at 20 particles per unit length (Archimedes 0.199670 for Tait
+/// water, 0.2 incompressible).
+const FLOATING_BOX_DRAFT: f64 = 0.199966724;

@@ -35,6 +35,13 @@
 //! a fluid particle found deeper inside a body than its first boundary-particle layer stops
 //! the run with an error naming it, as at the fixed walls.
 //!
+//! Validation: a floating box (scenes/floating_box_sph.toml, tests/fsi_floating_box.rs) — a
+//! free 0.4 × 0.4 box of density ρ₀/2, heave only, in a Tait tank filled to 0.6 at 20
+//! particles per unit length — settles to a time-averaged draft 0.19997 against Archimedes'
+//! 0.19967 (Tait water; 0.2 incompressible), an error of 0.15 %, with the surface level taken
+//! from the fluid's mass; the surface read off the particles lies ≈ 0.005 higher, as in the
+//! box-free tank (an SPH free-surface offset, not a body effect).
+//!
 //! | concept | file |
 //! | --- | --- |
 //! | one body: unknowns, kinematics | `rigid.rs` |

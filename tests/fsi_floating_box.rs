@@ -33,6 +33,13 @@
 //! ≈ 2.3 % larger than Archimedes'. That offset is the SPH free surface, not the body: the
 //! box-free tank of scenes/hydrostatic_tank_free_surface_sph.toml, measured the same way, reads
 //! 0.997–1.002 against its mass-derived level 0.9951 (same spacing 0.05). The test prints it.
+//!
+//! Measured once outside the test (not run here): at 40 per unit length with h = 0.0325 the
+//! mean draft is 0.200525 (0.43 % from Archimedes; the particle-read surface offset halves to
+//! 0.0018), 76 s; leapfrog at 20 per unit length gives 0.199240 (0.22 %, heave ±8.2e-3).
+//! Vertical momentum bookkeeping is not tested: the walls' reaction on the fluid is not
+//! accumulated by the SPH scheme, so fluid + box momentum cannot be balanced against it here
+//! (tests/fsi_conservation.rs checks action = reaction without walls or gravity).
 
 use std::path::Path;
 

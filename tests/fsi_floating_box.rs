@@ -114,10 +114,7 @@ fn floating_box(t_end: f64) -> Outcome {
     let rho_b = box_mass / (w * h_b);
     // The fluid's mass: the SPH totals count the fluid particles only (the body's boundary
     // particles and the walls are frozen; the box's own momentum is added separately).
-    let fluid_mass = {
-        let sph_x: Vec<f64> = x.clone();
-        system.totals(&sph_x).mass
-    };
+    let fluid_mass = system.totals(&x).mass;
     let surface = tait_depth(g * (fluid_mass + box_mass) / width, rho0, b, gamma, g);
     let archimedes = tait_depth(rho_b * h_b * g, rho0, b, gamma, g);
 

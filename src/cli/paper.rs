@@ -103,8 +103,8 @@ fn scenes_matching(dir: &Path, prefix: &str) -> Vec<PathBuf> {
     files
 }
 
-/// Reduced sizes for `--tiny`: resolution 100 (24 for 2D), and for particle schemes fewer
-/// particles, so the whole pipeline runs in seconds.
+/// Reduced sizes for `--tiny`: resolution at most 100 (24 in 2D, 8 in 3D), and for kinetic
+/// particles at most 2·10⁴, so the whole pipeline runs in seconds.
 fn tiny_overrides(path: &Path, tiny: bool) -> Vec<String> {
     if !tiny {
         return Vec::new();
@@ -112,12 +112,17 @@ fn tiny_overrides(path: &Path, tiny: bool) -> Vec<String> {
     let Ok(scene) = Scene::load(path, &[]) else {
         return Vec::new();
     };
+    let cap = match scene.dimension {
+        1 => 100,
+        2 => 24,
+        _ => 8,
+    };
     let mut sets = vec![format!(
         "scheme.resolution={}",
-        if scene.dimension > 1 { 24 } else { 100 }
+        scene.scheme.resolution.min(cap)
     )];
-    if scene.scheme_options.particles.is_some() {
-        sets.push("scheme.particles=20000".into());
+    if let Some(n) = scene.scheme_options.particles {
+        sets.push(format!("scheme.particles={}", n.min(20_000)));
     }
     if scene.dimension > 1 {
         sets.push(format!("t_end={}", scene.t_end * 0.3));

@@ -111,19 +111,24 @@ pub fn wall_gaps<const D: usize>(
 
 impl<const D: usize> View<'_, D> {
     /// The Adami properties of wall particle w from the fluid properties `props[..moving]`
-    /// (see the module documentation); `own` is its prescribed state, kept without fluid
-    /// neighbours.
+    /// (see the module documentation), for a wall accelerating with `a_w` (zero for the fixed
+    /// walls; a rigid body's boundary particles, `bodies/`, pass their own): the hydrostatic
+    /// term of Adami et al. (2012, eq. 27) uses g − a_w. `own` is its prescribed state, kept
+    /// without fluid neighbours.
     pub fn wall_properties(
         &self,
         x: &[f64],
         props: &[Properties],
         w: usize,
+        a_w: &[f64; D],
         own: Properties,
     ) -> Properties {
         let kernel = &self.config.kernel;
         let positions = x[..self.layout.velocities()].as_chunks::<D>().0;
         let h = self.h[w];
         let reach2 = (kernel.support() * h).powi(2);
+        let g = self.config.gravity.unwrap_or([0.0; D]);
+        let effective: [f64; D] = std::array::from_fn(|k| g[k] - a_w[k]);
         let (mut weight, mut pressure, mut hydrostatic, mut rho, mut sound) =
             (0.0, 0.0, 0.0, 0.0, 0.0);
         for &f in self.neighbors.neighbors_of(w) {
@@ -142,9 +147,7 @@ impl<const D: usize> View<'_, D> {
             pressure += p_f.pressure * wf;
             rho += p_f.rho * wf;
             sound += p_f.sound_speed * wf;
-            if let Some(g) = &self.config.gravity {
-                hydrostatic += p_f.rho * dot(g, &dx) * wf;
-            }
+            hydrostatic += p_f.rho * dot(&effective, &dx) * wf;
         }
         if weight <= 0.0 {
             return own;
@@ -177,7 +180,7 @@ pub fn fill_wall_properties<const D: usize>(
 ) {
     for &w in wall_particles {
         let own = props[w];
-        props[w] = view.wall_properties(x, props, w, own);
+        props[w] = view.wall_properties(x, props, w, &[0.0; D], own);
     }
 }
 

@@ -34,12 +34,10 @@
 //! pair's work goes to the boundary particle, which stores none), so total energy of fluid +
 //! bodies is conserved only up to the O(h) wall error, like at the fixed walls of `walls.rs`.
 
-use super::super::momentum::{add_pressure_force, pressure_over_rho_squared};
+use super::super::momentum::add_pressure_force;
 use super::super::rhs::{Properties, View};
 use super::super::viscosity::{add_viscous_force, morris_factor};
 use super::rigid::{torque, Dofs, RigidBody};
-use crate::euler::dot;
-use crate::kernel::Kernel;
 
 /// Evaluations of the wall state of a free body per right-hand side (see the module
 /// documentation): 2 is one fixed-point update of a_w.
@@ -64,60 +62,6 @@ impl<const D: usize> Default for BodyLoad<D> {
 }
 
 impl<const D: usize> View<'_, D> {
-    /// The Adami state of boundary particle w, accelerating with `a_w`, from the fluid
-    /// properties `props[..moving]`; `own` without fluid neighbours.
-    pub fn moving_wall_properties(
-        &self,
-        x: &[f64],
-        props: &[Properties],
-        w: usize,
-        a_w: &[f64; D],
-        own: Properties,
-    ) -> Properties {
-        let kernel = &self.config.kernel;
-        let positions = x[..self.layout.velocities()].as_chunks::<D>().0;
-        let h = self.h[w];
-        let reach2 = (kernel.support() * h).powi(2);
-        let g = self.config.gravity.unwrap_or([0.0; D]);
-        let effective: [f64; D] = std::array::from_fn(|k| g[k] - a_w[k]);
-        let (mut weight, mut pressure, mut hydrostatic, mut rho, mut sound) =
-            (0.0, 0.0, 0.0, 0.0, 0.0);
-        for &f in self.neighbors.neighbors_of(w) {
-            let f = f as usize;
-            if f >= self.moving {
-                continue;
-            }
-            let dx = self.domain.displacement(&positions[w], &positions[f]);
-            let r2 = dot(&dx, &dx);
-            if r2 >= reach2 {
-                continue;
-            }
-            let wf = kernel.value::<D>(r2.sqrt(), h);
-            let p_f = &props[f];
-            weight += wf;
-            pressure += p_f.pressure * wf;
-            rho += p_f.rho * wf;
-            sound += p_f.sound_speed * wf;
-            hydrostatic += p_f.rho * dot(&effective, &dx) * wf;
-        }
-        if weight <= 0.0 {
-            return own;
-        }
-        let pressure = (pressure + hydrostatic) / weight;
-        let rho = self
-            .config
-            .eos
-            .density_at_pressure(pressure)
-            .unwrap_or(rho / weight)
-            .max(self.config.positivity_floor);
-        Properties {
-            rho,
-            pressure,
-            sound_speed: sound / weight,
-            pressure_over_rho2: pressure_over_rho_squared(pressure, rho),
-        }
-    }
-
     /// The force and torque (about `centre`) of the fluid on the boundary particles `body`,
     /// the exact negative of their pair terms in the fluid's rates (module documentation).
     pub fn load_on(

@@ -35,7 +35,7 @@ impl<const D: usize> SphWithBodies<D> {
                     let a_w =
                         RigidBody::particle_acceleration(&arm, &state.velocity, &acceleration);
                     let own = props[w];
-                    props[w] = view.moving_wall_properties(&self.placed, &props, w, &a_w, own);
+                    props[w] = view.wall_properties(&self.placed, &props, w, &a_w, own);
                 }
                 let (force, torque) =
                     view.load_on(&self.placed, &props, body, &state.position.linear);

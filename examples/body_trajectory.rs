@@ -146,12 +146,6 @@ fn trajectory<const D: usize>(scene: &Scene, samples: usize, out: &Path) -> Resu
     plot(&out.join("trajectory"), &scene.name, &series)
 }
 
-fn register_font() {
-    // Registration fails only for unparsable font bytes, which the crate does not ship.
-    let _ =
-        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
-}
-
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
@@ -204,7 +198,7 @@ where
 }
 
 fn plot(stem: &Path, title: &str, series: &[(String, Vec<(f64, f64)>)]) -> Result<(), String> {
-    register_font();
+    pmol::study::plot::register_font();
     let svg = stem.with_extension("svg");
     draw(
         SVGBackend::new(&svg, (900, 600)).into_drawing_area(),

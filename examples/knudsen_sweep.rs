@@ -212,9 +212,7 @@ fn main() -> Result<(), String> {
     }
     write("knudsen_profiles.csv", &csv)?;
 
-    // DejaVu Sans from the `dejavu` crate, as `pmol::study::plot` registers it.
-    let _ =
-        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    pmol::study::plot::register_font();
     let shown: Vec<Profile> = profiles
         .into_iter()
         .filter(|p| p.knudsen.is_some())

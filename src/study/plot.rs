@@ -9,7 +9,9 @@ use plotters::prelude::*;
 
 use super::runner::{observed_orders, pareto_front, Record};
 
-fn register_font() {
+/// Registers DejaVu Sans (the `dejavu` crate) as plotters' "sans-serif", once per process:
+/// without a registered font every chart fails with FontUnavailable (no system fonts here).
+pub fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // Registration fails only for unparsable font bytes, which the crate does not ship.

@@ -81,17 +81,7 @@ const SOD: Tube = Tube {
 /// (regression pins, measured 2026-12-13, RK4 at Courant 0.5).
 #[test]
 fn sod_fixed_particles_observed_order() {
-    let resolutions = [100.0, 200.0, 400.0, 800.0];
-    let pins = [2.5556e-2, 1.6520e-2, 1.0550e-2, 6.6801e-3];
-    let errors: Vec<f64> = resolutions
-        .iter()
-        .map(|&n| solve(&SOD, n as usize, Flux::VanLeer, Motion::Fixed).unwrap())
-        .collect();
-    for (error, pin) in errors.iter().zip(pins) {
-        assert!((error / pin - 1.0).abs() < 0.01, "{errors:?}");
-    }
-    let order = observed_order(&resolutions, &errors).unwrap();
-    assert!(order >= 0.6, "observed order {order}");
+    sod_order_with_pins(Motion::Fixed, [2.5556e-2, 1.6520e-2, 1.0550e-2, 6.6801e-3]);
 }
 
 /// Lagrangian particles (the default face-frame motion term): observed order 0.607 over
@@ -99,17 +89,25 @@ fn sod_fixed_particles_observed_order() {
 /// 2.12e-2, 1.42e-2, 9.23e-3, order 0.565.)
 #[test]
 fn sod_lagrangian_particles_observed_order() {
+    sod_order_with_pins(
+        Motion::Lagrangian,
+        [2.6643e-2, 1.8020e-2, 1.1781e-2, 7.5423e-3],
+    );
+}
+
+/// Sod with van Leer at 100, 200, 400, 800 particles: each L1(ρ) within 1 % of its pin and
+/// the observed order over the four at least 0.6.
+fn sod_order_with_pins(motion: Motion, pins: [f64; 4]) {
     let resolutions = [100.0, 200.0, 400.0, 800.0];
-    let pins = [2.6643e-2, 1.8020e-2, 1.1781e-2, 7.5423e-3];
     let errors: Vec<f64> = resolutions
         .iter()
-        .map(|&n| solve(&SOD, n as usize, Flux::VanLeer, Motion::Lagrangian).unwrap())
+        .map(|&n| solve(&SOD, n as usize, Flux::VanLeer, motion).unwrap())
         .collect();
     for (error, pin) in errors.iter().zip(pins) {
-        assert!((error / pin - 1.0).abs() < 0.01, "{errors:?}");
+        assert!((error / pin - 1.0).abs() < 0.01, "{motion:?}: {errors:?}");
     }
     let order = observed_order(&resolutions, &errors).unwrap();
-    assert!(order >= 0.6, "observed order {order}");
+    assert!(order >= 0.6, "{motion:?}: observed order {order}");
 }
 
 /// Toro's tests 1–5 with fixed particles run to the end with ρ > 0 and p ≥ 0 at every accepted

@@ -898,7 +898,9 @@ fn low_mach_table(
                         r.wall_s,
                         opt((table.error)(r), 2)
                     );
-                    let best = if IMPLICIT.contains(&method.as_str()) {
+                    // A family is "method" or "method / other keys" (study::family_label).
+                    let name = method.split(" / ").next().unwrap_or(method);
+                    let best = if IMPLICIT.contains(&name) {
                         &mut best_implicit
                     } else {
                         &mut best_explicit

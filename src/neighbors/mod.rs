@@ -265,7 +265,7 @@ impl<const D: usize> NeighborList<D> {
 
     /// Rebuilds the list for `positions` into the existing buffers (O(n + cells)).
     ///
-    /// One parallel pass over blocks of [`PARTICLES_PER_TASK`] particles: each task writes the
+    /// One parallel pass over blocks of `PARTICLES_PER_TASK` particles: each task writes the
     /// sorted rows of its block into the block's own buffer and their lengths into `offsets`;
     /// a prefix sum turns the lengths into row starts and the buffers are concatenated in
     /// block order. (The candidate scan, the cost of a build, is done once per particle; a

@@ -135,6 +135,10 @@
 //! #                                # s = Σ m/ρ / |Ω| (no mean-density drift; default false)
 //! # initial_density = "prescribed" # sph, continuity: where ρ_i starts, summation (eq. 2.6 of
 //! #                                # the initial particles; default) | prescribed (the scene's)
+//! # jacobian = "finite_difference" # sph, implicit integrators: auto (the analytic Jacobian
+//! #                                # where it covers the scene; default) | analytic (refused
+//! #                                # where it does not) | finite_difference (coloured, full
+//! #                                # neighbour pattern)
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -422,7 +426,7 @@ pub struct SchemeSection {
     pub omega: Option<f64>,
     /// kpm: the conservation law the particles realise, euler | burgers (default euler).
     pub law: Option<String>,
-    /// kpm: also write particles_<k>.csv / particles_final.csv (x, v…, weight per particle).
+    /// kpm: also write `particles_<k>.csv` / `particles_final.csv` (x, v…, weight per particle).
     pub particle_dumps: Option<bool>,
     /// sph: background pressure p_b added to the equation of state (default 0).
     pub background_pressure: Option<f64>,
@@ -434,6 +438,9 @@ pub struct SchemeSection {
     pub wall_slip: Option<String>,
     /// sph: the box-volume constraint of density by continuity (default false).
     pub volume_constraint: Option<bool>,
+    /// sph: the implicit integrators' Jacobian, auto | analytic | finite_difference
+    /// (default auto).
+    pub jacobian: Option<String>,
     /// sph with density by continuity: summation | prescribed initial density (default summation).
     pub initial_density: Option<String>,
 }
@@ -533,6 +540,7 @@ impl SchemeSection {
         add(self.particle_shifting.is_some(), "particle_shifting");
         add(self.wall_slip.is_some(), "wall_slip");
         add(self.volume_constraint.is_some(), "volume_constraint");
+        add(self.jacobian.is_some(), "jacobian");
         add(self.initial_density.is_some(), "initial_density");
         keys
     }

@@ -41,6 +41,7 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "wall_slip",
             "volume_constraint",
             "initial_density",
+            "jacobian",
         ],
         "fvpm" => &[
             "flux",

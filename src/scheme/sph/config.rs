@@ -99,6 +99,36 @@ pub struct SphConfig<const D: usize> {
     /// tile the periodic box (`volume_constraint.rs`); fully periodic boxes with density by
     /// continuity only.
     pub volume_constraint: bool,
+    /// How the implicit integrators get the Jacobian (`jacobian.rs`).
+    pub jacobian: JacobianSource,
+}
+
+/// How the implicit integrators get ∂F/∂X (scene key `scheme.jacobian`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JacobianSource {
+    /// The analytic Jacobian of `jacobian.rs` on its truncated pattern where it covers the
+    /// configuration, else coloured finite differences on the full neighbour pattern.
+    #[default]
+    Auto,
+    /// The analytic Jacobian; a configuration it does not cover is refused by name.
+    Analytic,
+    /// Coloured finite differences of F on the full neighbour-graph pattern (support + skin),
+    /// which also hold the terms the analytic Jacobian leaves out or truncates, at one
+    /// evaluation of F per colour and a denser LU (scenes/README.md, "SPH low-Mach
+    /// Taylor–Green").
+    FiniteDifference,
+}
+
+impl JacobianSource {
+    /// The source of a scene name: `auto`, `analytic` or `finite_difference`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "auto" => Some(Self::Auto),
+            "analytic" => Some(Self::Analytic),
+            "finite_difference" => Some(Self::FiniteDifference),
+            _ => None,
+        }
+    }
 }
 
 /// The form of the continuity equation (seed eq. 2.7; `density.rs`).
@@ -188,6 +218,9 @@ pub enum SphError {
     /// The neighbour search refused the request (e.g. the kernel support exceeds half a
     /// periodic box).
     Neighbors(NeighborError),
+    /// `scheme.jacobian = "analytic"` for a configuration the analytic Jacobian does not
+    /// cover (names what it lacks).
+    AnalyticJacobianNotCovered(&'static str),
     /// A state vector of the wrong length.
     StateLength {
         expected: usize,
@@ -235,6 +268,11 @@ impl fmt::Display for SphError {
             Self::InvalidShiftingInterval => write!(
                 f,
                 "post-step particle shifting needs every ≥ 1 (steps between two shifts)"
+            ),
+            Self::AnalyticJacobianNotCovered(gap) => write!(
+                f,
+                "scheme.jacobian = \"analytic\": the analytic Jacobian does not cover {gap}; use \
+                 \"auto\" or \"finite_difference\""
             ),
             Self::InvalidVolumeConstraint => f.write_str(
                 "the volume constraint needs density by continuity and every axis periodic",
@@ -309,6 +347,7 @@ impl<const D: usize> SphConfig<D> {
             density_diffusion: None,
             wall_slip: WallSlip::Frozen,
             volume_constraint: false,
+            jacobian: JacobianSource::Auto,
         };
         config.validate()?;
         Ok(config)
@@ -422,6 +461,11 @@ impl<const D: usize> SphConfig<D> {
             ShiftingMode::TransportVelocity => self.particle_shifting,
             ShiftingMode::PostStep { .. } => None,
         }
+    }
+
+    pub fn with_jacobian(mut self, source: JacobianSource) -> Self {
+        self.jacobian = source;
+        self
     }
 
     pub fn with_volume_constraint(mut self, on: bool) -> Self {

@@ -13,7 +13,14 @@
 //! artificial viscosity, every particle moving (periodic or open boxes without buffer or wall
 //! particles); optionally Morris viscosity, δ-SPH density diffusion, gravity, particle shifting
 //! and the box-volume constraint. Any other configuration returns `false` and the coloured
-//! assembly is used (the scene needs no key).
+//! assembly is used (`scheme.jacobian = "auto"`, the default). `scheme.jacobian =
+//! "finite_difference"` asks for the coloured assembly on the full pattern where the analytic
+//! Jacobian would apply, and `"analytic"` refuses a configuration it does not cover, by name
+//! ([`JacobianSource`](super::JacobianSource)). Neither is better everywhere: on the 16²
+//! Taylor–Green box at Ma = 0.003 (rtol 1e-4) BDF takes 33 steps with finite differences and
+//! 239 with the analytic Jacobian, ESDIRK34 92 and 141 (Newton failures; `tests/sph_low_mach.rs`,
+//! scenes/README.md), while an analytic Jacobian costs about two passes over the pairs instead
+//! of ~400 evaluations of F and its truncated pattern a several times cheaper LU.
 //!
 //! # Terms
 //! With ∇W_ij = F(r) x_ij (F = W′/r, equal h) its derivative is
@@ -40,13 +47,17 @@
 //! quintic spline and the Wendland kernels have a continuous W″).
 //!
 //! # Left out or approximated, and why Newton still converges
-//! - Particle shifting (`shifting.rs`): the derivative of δv is kept where it is geometric and
+//! - Particle shifting as a transport velocity (`shifting.rs`; post-step shifting is not part of
+//!   F and has no term here): the derivative of δv is kept where it is geometric and
 //!   one hop: ∂δv_i/∂x_i, ∂δv_i/∂x_j at fixed V_j and Δp_i (the weight's W dependence
 //!   included), in the position rows (ẋ = v + δv) and in the continuity term
-//!   m (δv_i − δv_j)·∇W_ij through δv_i and through δv_j's dependence on x_i and x_j. Left out:
-//!   ∂δv/∂ρ (through V_j = m/ρ_j and Δp_i) and the two-hop dependence of ρ̇_i on x_k through
-//!   δv_j (outside the pattern, also for the coloured assembly). The ALE term (δv_i·∇)v_i of the
-//!   momentum equation is differentiated in v (exact) and in x through ∇W_ij and δv_i (one
+//!   m (δv_i − δv_j)·∇W_ij through δv_i and through δv_j's dependence on x_i and x_j, and the
+//!   two-hop term −m Σ_l ∇W_il·∂δv_l/∂x_k of ρ̇_i over the common neighbours l of i and k, for
+//!   the k in i's pattern row (those beyond it are outside the pattern, also for the coloured
+//!   assembly). Adding that term cut the Jacobian's error in the density rows from 0.398 to
+//!   0.055 of J·v (dense pattern, `tests/sph_low_mach.rs`); it costs a pass over the common
+//!   neighbours per pattern block. Left out: ∂δv/∂ρ (through V_j = m/ρ_j and Δp_i). The ALE
+//!   term (δv_i·∇)v_i of the momentum equation is differentiated in v (exact) and in x through ∇W_ij and δv_i (one
 //!   hop), not in ρ (through V_j). δv = O(U h |Σ V ∇W|) and all the omitted entries are
 //!   O(U/h) or smaller.
 //! - The box-volume constraint: s is held at its value at X (its derivative is the rank-one
@@ -71,7 +82,7 @@
 // as in the formulas above; iterator chains over several arrays at once would hide that.
 #![allow(clippy::needless_range_loop)]
 
-use super::config::{ContinuityForm, DensityMethod, SmoothingLength};
+use super::config::{ContinuityForm, DensityMethod, JacobianSource, SmoothingLength};
 use super::pair::{gradient_scale, within_support};
 use super::rhs::Properties;
 use super::shifting::{PAIR_REPULSION, SHIFT_COEFFICIENT};
@@ -111,6 +122,20 @@ struct PairDerivatives<const D: usize> {
     dv: [f64; D],
 }
 
+/// The kernel geometry of a pair (i, j) at h_i.
+#[derive(Clone, Copy, Debug)]
+struct PairGeometry<const D: usize> {
+    dx: [f64; D],
+    r2: f64,
+    r: f64,
+    /// F = W′/r and its derivative in r (central difference).
+    f: f64,
+    f_prime: f64,
+    grad: [f64; D],
+    /// H_ij = ∂∇W_ij/∂x_i = F I + (F′/r) x_ij x_ijᵀ.
+    hessian: [[f64; D]; D],
+}
+
 /// What the pair derivatives read besides the state.
 struct Linearisation<'a, const D: usize> {
     scheme: &'a SphScheme<D>,
@@ -129,7 +154,11 @@ impl<const D: usize> SphScheme<D> {
     /// (module documentation).
     pub fn analytic_jacobian_gap(&self) -> Option<&'static str> {
         let c = &self.config;
-        if c.density != DensityMethod::Continuity || c.continuity_form != ContinuityForm::Mass {
+        if c.jacobian == JacobianSource::FiniteDifference {
+            Some("scheme.jacobian = \"finite_difference\"")
+        } else if c.density != DensityMethod::Continuity
+            || c.continuity_form != ContinuityForm::Mass
+        {
             Some("density by summation or in the volume form")
         } else if !matches!(c.smoothing_length, SmoothingLength::Fixed(_)) {
             Some("a variable smoothing length")
@@ -187,7 +216,7 @@ impl<const D: usize> SphScheme<D> {
             shift_blocks: Vec::new(),
             minus_velocity_gradients: Vec::new(),
         };
-        if self.config.particle_shifting.is_some() {
+        if self.config.transport_shifting().is_some() {
             for i in 0..n {
                 let (sum, block, gradient) = lin.shift_sums(i);
                 lin.kernel_sums.push(sum);
@@ -360,6 +389,25 @@ impl<const D: usize> Linearisation<'_, D> {
                         .sum::<f64>();
                 }
             }
+            // The two-hop term −m Σ_l ∇W_il·δv_l of ρ̇_i through ∂δv_l/∂x_j = −S_lj, over the
+            // common neighbours l ≠ j of i and j.
+            if let Some(velocity_scale) = self.scheme.config.transport_shifting() {
+                for &l in self.scheme.neighbors.neighbors_of(i) {
+                    let l = l as usize;
+                    if l == j || l == i {
+                        continue;
+                    }
+                    let (Some(il), Some(lj)) = (self.geometry(i, l), self.geometry(l, j)) else {
+                        continue;
+                    };
+                    let shift =
+                        self.shift_derivative(velocity_scale, l, j, &lj.dx, lj.r, &lj.hessian);
+                    for b in 0..D {
+                        block[2 * D * k + b] +=
+                            m * (0..D).map(|a| il.grad[a] * shift[a][b]).sum::<f64>();
+                    }
+                }
+            }
         }
     }
 
@@ -368,32 +416,19 @@ impl<const D: usize> Linearisation<'_, D> {
     fn pair(&self, i: usize, j: usize) -> Option<PairDerivatives<D>> {
         let scheme = self.scheme;
         let config = &scheme.config;
-        let kernel = &config.kernel;
-        let layout = scheme.layout;
-        let positions = &self.x[..layout.velocities()].as_chunks::<D>().0;
-        let v_offset = layout.velocities();
+        let v_offset = scheme.layout.velocities();
         let velocities = &self.x[v_offset..2 * v_offset].as_chunks::<D>().0;
         let h = scheme.h[i];
-        let dx = scheme.domain.displacement(&positions[i], &positions[j]);
-        let r2 = dot(&dx, &dx);
-        if r2 <= 0.0 || !within_support(kernel, r2, h, scheme.h[j]) {
-            return None;
-        }
-        let r = r2.sqrt();
         let m = scheme.mass;
-        let f = gradient_scale::<D, _>(kernel, r, h);
-        let step = SECOND_DERIVATIVE_STEP * h;
-        let f_prime = if r > step {
-            (gradient_scale::<D, _>(kernel, r + step, h)
-                - gradient_scale::<D, _>(kernel, r - step, h))
-                / (2.0 * step)
-        } else {
-            0.0
-        };
-        let grad: [f64; D] = dx.map(|c| f * c);
-        let hessian: [[f64; D]; D] = std::array::from_fn(|a| {
-            std::array::from_fn(|b| (if a == b { f } else { 0.0 }) + f_prime / r * dx[a] * dx[b])
-        });
+        let PairGeometry {
+            dx,
+            r2,
+            r,
+            f,
+            f_prime,
+            grad,
+            hessian,
+        } = self.geometry(i, j)?;
         let (p_i, p_j) = (self.properties(i), self.properties(j));
         let (s_i, s_j) = (self.density_factor[i], self.density_factor[j]);
         let eos = &config.eos;
@@ -438,7 +473,7 @@ impl<const D: usize> Linearisation<'_, D> {
             }
         }
         // Continuity with the transport velocity ṽ_ij = v_ij + δv_i − δv_j (δv held).
-        let shifting = config.particle_shifting;
+        let shifting = config.transport_shifting();
         let transport: [f64; D] = if shifting.is_some() {
             std::array::from_fn(|a| dv[a] + scheme.shifts[i][a] - scheme.shifts[j][a])
         } else {
@@ -461,20 +496,7 @@ impl<const D: usize> Linearisation<'_, D> {
             }
         }
         if let Some(velocity_scale) = shifting {
-            // δv_i = −4 U h Σ_j w_ij V_j ∇W_ij, w = 1 + R (W/W(Δp_i))⁴ (`shifting.rs`).
-            let spacing = (m / p_i.rho).powf(1.0 / D as f64);
-            let w_spacing = kernel.value::<D>(spacing, h);
-            let ratio = kernel.value::<D>(r, h) / w_spacing;
-            let weight = 1.0 + PAIR_REPULSION * ratio.powi(4);
-            // ∇w = 4 R ratio³ (W′/r) x_ij / W(Δp_i) = weight_slope x_ij.
-            let weight_slope = 4.0 * PAIR_REPULSION * ratio.powi(3) * f / w_spacing;
-            let coefficient = -SHIFT_COEFFICIENT * velocity_scale * h * m / p_j.rho;
-            for a in 0..D {
-                for b in 0..D {
-                    d.shift_x[a][b] =
-                        coefficient * (weight * hessian[a][b] + grad[a] * weight_slope * dx[b]);
-                }
-            }
+            d.shift_x = self.shift_derivative(velocity_scale, i, j, &dx, r, &hessian);
             // The ALE term −Σ_j V_j v_ij (∇W_ij·δv_i) of v̇_i (δv_i held).
             let volume = m / p_j.rho;
             let delta_v = &scheme.shifts[i];
@@ -487,6 +509,73 @@ impl<const D: usize> Linearisation<'_, D> {
             }
         }
         Some(d)
+    }
+
+    /// x_ij, r, F = W′/r, F′, ∇W_ij and H_ij at h_i, or `None` beyond the support or at r = 0.
+    fn geometry(&self, i: usize, j: usize) -> Option<PairGeometry<D>> {
+        let scheme = self.scheme;
+        let kernel = &scheme.config.kernel;
+        let positions = &self.x[..scheme.layout.velocities()].as_chunks::<D>().0;
+        let h = scheme.h[i];
+        let dx = scheme.domain.displacement(&positions[i], &positions[j]);
+        let r2 = dot(&dx, &dx);
+        if r2 <= 0.0 || !within_support(kernel, r2, h, scheme.h[j]) {
+            return None;
+        }
+        let r = r2.sqrt();
+        let f = gradient_scale::<D, _>(kernel, r, h);
+        let step = SECOND_DERIVATIVE_STEP * h;
+        let f_prime = if r > step {
+            (gradient_scale::<D, _>(kernel, r + step, h)
+                - gradient_scale::<D, _>(kernel, r - step, h))
+                / (2.0 * step)
+        } else {
+            0.0
+        };
+        let grad: [f64; D] = dx.map(|c| f * c);
+        let hessian: [[f64; D]; D] = std::array::from_fn(|a| {
+            std::array::from_fn(|b| (if a == b { f } else { 0.0 }) + f_prime / r * dx[a] * dx[b])
+        });
+        Some(PairGeometry {
+            dx,
+            r2,
+            r,
+            f,
+            f_prime,
+            grad,
+            hessian,
+        })
+    }
+
+    /// ∂δv_i/∂x_i of the pair (i, j) at fixed V_j and Δp_i (= −∂δv_i/∂x_j), from x_ij, r = |x_ij|
+    /// and H_ij = ∂∇W_ij/∂x_i: δv_i = −4 U h Σ_j w_ij V_j ∇W_ij with w = 1 + R (W/W(Δp_i))⁴
+    /// (`shifting.rs`).
+    fn shift_derivative(
+        &self,
+        velocity_scale: f64,
+        i: usize,
+        j: usize,
+        dx: &[f64; D],
+        r: f64,
+        hessian: &[[f64; D]; D],
+    ) -> [[f64; D]; D] {
+        let scheme = self.scheme;
+        let kernel = &scheme.config.kernel;
+        let (h, m) = (scheme.h[i], scheme.mass);
+        let spacing = (m / self.properties(i).rho).powf(1.0 / D as f64);
+        let w_spacing = kernel.value::<D>(spacing, h);
+        let ratio = kernel.value::<D>(r, h) / w_spacing;
+        let weight = 1.0 + PAIR_REPULSION * ratio.powi(4);
+        // ∇w = 4 R ratio³ (W′/r) x_ij / W(Δp_i) = weight_slope x_ij.
+        let f = gradient_scale::<D, _>(kernel, r, h);
+        let weight_slope = 4.0 * PAIR_REPULSION * ratio.powi(3) * f / w_spacing;
+        let coefficient = -SHIFT_COEFFICIENT * velocity_scale * h * m / self.properties(j).rho;
+        let grad: [f64; D] = dx.map(|c| f * c);
+        std::array::from_fn(|a| {
+            std::array::from_fn(|b| {
+                coefficient * (weight * hessian[a][b] + grad[a] * weight_slope * dx[b])
+            })
+        })
     }
 }
 

@@ -99,8 +99,8 @@ mod walls;
 
 pub use artificial_viscosity::ArtificialViscosity;
 pub use config::{
-    ContinuityForm, DensityMethod, InitialDensity, ShiftingMode, SmoothingLength, SphConfig,
-    SphError, DEFAULT_POSITIVITY_FLOOR, DEFAULT_SKIN_FRACTION,
+    ContinuityForm, DensityMethod, InitialDensity, JacobianSource, ShiftingMode, SmoothingLength,
+    SphConfig, SphError, DEFAULT_POSITIVITY_FLOOR, DEFAULT_SKIN_FRACTION,
 };
 pub use eos::EquationOfState;
 pub use particles::ParticleSet;
@@ -303,6 +303,11 @@ impl<const D: usize> SphScheme<D> {
                 if let SmoothingLength::Variable { eta } = config.smoothing_length {
                     scheme.update_smoothing_lengths(&x, eta)?;
                 }
+            }
+        }
+        if config.jacobian == JacobianSource::Analytic {
+            if let Some(gap) = scheme.analytic_jacobian_gap() {
+                return Err(SphError::AnalyticJacobianNotCovered(gap));
             }
         }
         scheme.initial = x;

@@ -11,6 +11,7 @@
 //! | `scheme.particle_shifting` | velocity scale U of the shifting velocity (`shifting.rs`), or `{ velocity = U, mode = "transport_velocity" (default) \| "post_step", every = k }` ([`ShiftingMode`]: post_step moves the positions by Δt δv after every k-th step, default k = 1, and works with leapfrog); absent: off |
 //! | `scheme.initial_density` | density by continuity: `summation` (eq. 2.6 of the initial particles) or `prescribed` (the scene's ρ) start, [`InitialDensity`]; default `summation`, `prescribed` with a `fluid_box` or `[initial.taylor_green]` |
 //! | `scheme.volume_constraint` | `true`: densities read as s ρ_i so that Σ m/ρ = |Ω| (`volume_constraint.rs`; continuity, fully periodic); default false |
+//! | `scheme.jacobian` | the implicit integrators' Jacobian ([`JacobianSource`]): `auto` (default: the analytic one of `jacobian.rs` where it covers the scene), `analytic` (refused by name where it does not), `finite_difference` (coloured, on the full neighbour pattern) |
 //! | `scheme.smoothing_length` | `{ factor = η }`: h_i = η (m/ρ_i)^{1/d} (default η = [`DEFAULT_ETA`]), or `{ fixed = h }` |
 //! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009, `density_diffusion.rs`), continuity only; absent: off |
 //! | `scheme.energy` | `symmetric` (default) or `one_sided` form of seed eq. 2.8 ([`EnergyForm`]) |
@@ -34,8 +35,8 @@
 
 use super::{
     ArtificialViscosity, ContinuityForm, DensityMethod, EnergyForm, EquationOfState,
-    InitialDensity, ParticleSet, ShiftingMode, SmoothingLength, SphConfig, SphScheme, WallSlip,
-    WALL_SUPPORTS,
+    InitialDensity, JacobianSource, ParticleSet, ShiftingMode, SmoothingLength, SphConfig,
+    SphScheme, WallSlip, WALL_SUPPORTS,
 };
 use crate::kernel::{Kernel, KernelKind};
 use crate::scene::format::ParticleShiftingSection;
@@ -373,9 +374,22 @@ pub(super) fn config_and_particles<const D: usize>(
         .with_shifting_mode(shifting_mode)
         .with_wall_slip(wall_slip)
         .with_volume_constraint(options.volume_constraint.unwrap_or(false))
+        .with_jacobian(jacobian_source(options.jacobian.as_deref())?)
         .with_initial_density(initial_density);
     config.validate().map_err(error)?;
     Ok((config, particles))
+}
+
+/// `scheme.jacobian` (default auto).
+fn jacobian_source(name: Option<&str>) -> Result<JacobianSource, SceneError> {
+    match name {
+        None => Ok(JacobianSource::Auto),
+        Some(name) => JacobianSource::from_name(name).ok_or_else(|| {
+            error(format!(
+                "scheme.jacobian: unknown '{name}'; expected auto, analytic or finite_difference"
+            ))
+        }),
+    }
 }
 
 /// The velocity scale and mode of `scheme.particle_shifting` (a number: the velocity scale

@@ -33,7 +33,9 @@
 //! with 239 Newton failures there, 33 steps with 4 failures frozen (t = 0.1).
 //! The analytic Jacobian (`jacobian.rs`) holds s fixed as well. Frozen or left out, the
 //! missing rank-one term is what still makes Newton fail at Ma = 0.003 (ESDIRK34: 93 failures
-//! in 126 steps at 16², t = 0.1; 4 in 19 without the constraint and shifting; scenes/README.md).
+//! in 126 steps at 16², t = 0.1, before the analytic Jacobian held shifting's two-hop term,
+//! 115 in 141 after, 99 in 92 with finite differences; 4 in 19 without the constraint and
+//! shifting; scenes/README.md).
 //! The sum runs in particle order, serially, so the result is independent of the thread count.
 
 use super::momentum::pressure_over_rho_squared;

@@ -18,7 +18,7 @@
 //! the translation-and-angle bodies.
 //!
 //! **Leapfrog.** Its [`Partition`](pmol_integrators::Partition) requires
-//! F(X)[drift] = X[velocity] component by component: the drift block (particle positions, then
+//! `F(X)[drift] = X[velocity]` component by component: the drift block (particle positions, then
 //! body centres and 2D angles) is moved by the velocity block (particle velocities, then body
 //! velocities and 2D angular velocities) and every other component is kicked. The 3D
 //! orientation cannot be a drift unknown with ω as velocity unknown: dq/dt = ½ ω ⊗ q is not a

@@ -31,7 +31,8 @@ const PINNED_KE_ERROR_MA_0_01: f64 = 9.647e-3;
 /// The same at Ma = 0.01 without the volume constraint.
 const PINNED_KE_ERROR_MA_0_01_UNCONSTRAINED: f64 = -5.283e-1;
 /// At 16², t = 0.1, Ma = 0.003: modified Euler (CFL 0.5; RK4 gives the same 1.034e-2), BDF and
-/// ESDIRK34 (rtol = atol = 1e-4, analytic Jacobian; BDF gave 1.011e-2 with the coloured one).
+/// ESDIRK34 (rtol = atol = 1e-4; BDF with the finite-difference Jacobian, ESDIRK34 with the
+/// analytic one, the combinations asserted below).
 const PINNED_EXPLICIT_KE_ERROR_16: f64 = 1.034e-2;
 const PINNED_BDF_KE_ERROR_16: f64 = 1.011e-2;
 const PINNED_ESDIRK34_KE_ERROR_16: f64 = 1.148e-2;
@@ -263,10 +264,10 @@ fn implicit_runs(method: &str, jacobian: Jacobian) -> (usize, usize, f64) {
 /// within 2× of the explicit one (the bound; the explicit pin is checked by the next
 /// test). Which Jacobian meets this depends on the method (measured here, rtol 1e-4):
 /// BDF 40 → 33 steps with the finite-difference Jacobian but 39 → 239 with the analytic one
-/// (119 Newton failures: the analytic Jacobian's truncated pattern and the terms it leaves
-/// out, `jacobian.rs`); ESDIRK34 43 → 141 with the analytic one but 12 → 92 with finite
-/// differences (99 Newton failures: the volume ratio's rank-one term that no sparse Jacobian
-/// holds, `volume_constraint.rs`). The two combinations that meet the bound are asserted;
+/// (119 Newton failures; the truncated pattern is part of the cause, what else is not settled:
+/// scenes/README.md, "Session 7"); ESDIRK34 43 → 141 with the analytic one but 12 → 92 with
+/// finite differences (99 Newton failures, which the elimination of scenes/README.md traced to
+/// the volume ratio's rank-one term that no sparse Jacobian holds, `volume_constraint.rs`). The two combinations that meet the bound are asserted;
 /// the other two are pinned as work counts by the test after them.
 fn assert_step_count_does_not_grow_like_one_over_mach(
     method: &str,

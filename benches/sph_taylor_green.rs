@@ -10,6 +10,17 @@
 //! | `modified_euler_reuse_without_shifting` | 1 | −0.166 at 100², −0.302 at 50² (the particles cluster) |
 //! | `leapfrog_post_step` (shifting after every step, `shifting.rs`) | 2 (leapfrog restarts after a shift) + 1 shift and 1 correction pass | +1.11e-2 at 100², −2.55e-2 at 50² |
 //! | `leapfrog` (no shifting) | 1 | −0.30 at 50² |
+//! | `leapfrog_gather` (the same, every pair formed from both sides; also in 3D) | 1 | the same to round-off |
+//!
+//! Without shifting the rates pass forms each pair once (`src/scheme/sph/symmetric.rs`); the
+//! `leapfrog_gather` case turns that off (`SphScheme::set_symmetric_pairs`), so the ratio of
+//! the two leapfrog lines is its speed-up, measured in one run. Measured on an idle box
+//! (load 0–1, two runs), 2 threads: leapfrog 4.70–4.81 ms/step wall (2.13e6–2.08e6
+//! particle-steps/s, 7.1–6.9× PySPH's 3e5), gather 5.25–5.52 ms (1.90e6–1.81e6); one thread
+//! 8.90–9.25 against 9.14–9.49 ms. 3D box, one thread: 130 against 143 ms per step; 2 threads:
+//! 71.8 against 72.4 ms. The shifted cases keep the gather pass (their terms are not
+//! pair-symmetric): modified_euler_reuse with shifting 8.70–8.76 ms/step on 2 threads (1.15e6,
+//! 3.8×), RK4 30.3–32.0 ms.
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the
@@ -128,6 +139,7 @@ fn bench_case<const D: usize, S: ExplicitStepper + Send>(
     rhs_per_step: usize,
     timed_steps: usize,
     criterion_samples: bool,
+    symmetric_pairs: bool,
 ) {
     let mut group = c.benchmark_group(name);
     group.sample_size(10);
@@ -136,6 +148,7 @@ fn bench_case<const D: usize, S: ExplicitStepper + Send>(
     let mut particle_steps_per_second = [0.0; 2];
     for (slot, threads) in [1, 2].into_iter().enumerate() {
         let mut scheme = build_scheme::<D>(scene).unwrap();
+        scheme.set_symmetric_pairs(symmetric_pairs);
         let particles = scheme.moving();
         group.throughput(Throughput::Elements(particles as u64));
         let mut x = scheme.initial_state();
@@ -249,6 +262,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         4,
         10,
         true,
+        true,
     );
     bench_case::<2, _>(
         c,
@@ -257,6 +271,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         ModifiedEulerReuse::default(),
         1,
         40,
+        true,
         true,
     );
     let scene = taylor_green_scene(100, POST_STEP);
@@ -267,6 +282,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         leapfrog_for::<2>(&scene),
         2,
         40,
+        true,
         true,
     );
     let scene = taylor_green_scene(100, "");
@@ -279,6 +295,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         1,
         40,
         true,
+        true,
     );
     bench_case::<2, _>(
         c,
@@ -288,6 +305,19 @@ fn taylor_green_2d(c: &mut Criterion) {
         1,
         40,
         true,
+        true,
+    );
+    // The same with every pair formed from both sides (the gather pass): the speed-up of the
+    // symmetric pass is the ratio of the two leapfrog lines.
+    bench_case::<2, _>(
+        c,
+        "sph_2d_taylor_green_100x100_leapfrog_gather",
+        &scene,
+        leapfrog_for::<2>(&scene),
+        1,
+        40,
+        true,
+        false,
     );
 }
 
@@ -301,6 +331,17 @@ fn box_3d(c: &mut Criterion) {
         leapfrog_for::<3>(&scene),
         1,
         6,
+        false,
+        true,
+    );
+    bench_case::<3, _>(
+        c,
+        "sph_3d_box_32x32x32_leapfrog_gather",
+        &scene,
+        leapfrog_for::<3>(&scene),
+        1,
+        6,
+        false,
         false,
     );
     let text = BOX_3D.replace(
@@ -317,6 +358,7 @@ fn box_3d(c: &mut Criterion) {
         1,
         4,
         false,
+        true,
     );
     bench_case::<3, _>(
         c,
@@ -326,6 +368,7 @@ fn box_3d(c: &mut Criterion) {
         4,
         2,
         false,
+        true,
     );
 }
 

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use pmol::scene::Scene;
-use pmol::scheme::sph::build_scheme;
+use pmol::scheme::sph::{build_scheme, SphScheme};
 use pmol_integrators::SemiDiscreteSystem;
 
 #[path = "support/counting_allocator.rs"]
@@ -14,6 +14,48 @@ use counting_allocator::{allocations, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
+
+/// Warms `scheme` up at its initial state x and at x shifted by the list's skin, then counts
+/// the allocations of 20 evaluations that alternate between the two (19 list rebuilds) and of
+/// 20 at x alone (none): with no rebuild nothing may allocate, and the rebuilds only the few
+/// allocations inside `NeighborList::update` (measured: 2 over the 19 rebuilds, not
+/// investigated further; its parallel build goes through rayon). The scheme's own buffers are
+/// reused: no allocation grows with the number of rebuilds.
+fn assert_no_allocation_after_warm_up<const D: usize>(scheme: &mut SphScheme<D>, label: &str) {
+    let x = scheme.initial_state();
+    // The same state shifted by more than half the skin: the list must be rebuilt.
+    let mut shifted = x.clone();
+    let shift = scheme.neighbor_list().skin();
+    for c in &mut shifted[..scheme.layout().velocities()] {
+        *c += shift;
+    }
+    let mut dxdt = vec![0.0; x.len()];
+    scheme.rhs(0.0, &shifted, &mut dxdt);
+    scheme.rhs(0.0, &x, &mut dxdt);
+    let builds = scheme.total_builds();
+    let before = allocations();
+    for _ in 0..10 {
+        scheme.rhs(0.0, &x, &mut dxdt);
+        scheme.rhs(0.0, &shifted, &mut dxdt);
+    }
+    let rebuild_allocations = allocations() - before;
+    assert_eq!(
+        scheme.total_builds() - builds,
+        19,
+        "{label}: every call but the first (the list was last built at x) rebuilds"
+    );
+    eprintln!("{label}: {rebuild_allocations} allocations in 20 evaluations with 19 rebuilds");
+    let before = allocations();
+    for _ in 0..20 {
+        scheme.rhs(0.0, &x, &mut dxdt);
+    }
+    assert_eq!(allocations() - before, 0, "{label}");
+    assert!(dxdt.iter().all(|v| v.is_finite()), "{label}");
+    assert!(
+        rebuild_allocations < 19 / 4,
+        "{label}: {rebuild_allocations}"
+    );
+}
 
 #[test]
 fn sph_rhs_does_not_allocate_after_warm_up() {
@@ -25,46 +67,10 @@ fn sph_rhs_does_not_allocate_after_warm_up() {
         ];
         let scene = Scene::from_str_with(Path::new("scenes/sod_sph.toml"), text, &sets).unwrap();
         let mut scheme = build_scheme::<1>(&scene).unwrap();
-        let x = scheme.initial_state();
-        // The same state shifted by more than half the skin: the list must be rebuilt.
-        let mut shifted = x.clone();
-        let shift = scheme.neighbor_list().skin();
-        for c in &mut shifted[..scheme.layout().velocities()] {
-            *c += shift;
-        }
-        let mut dxdt = vec![0.0; x.len()];
-        scheme.rhs(0.0, &shifted, &mut dxdt);
-        scheme.rhs(0.0, &x, &mut dxdt);
-        let builds = scheme.total_builds();
-        let before = allocations();
-        for _ in 0..10 {
-            scheme.rhs(0.0, &x, &mut dxdt);
-            scheme.rhs(0.0, &shifted, &mut dxdt);
-        }
-        let rebuild_allocations = allocations() - before;
-        assert_eq!(
-            scheme.total_builds() - builds,
-            19,
-            "{density}: every call but the first (the list was last built at x) rebuilds"
-        );
-        eprintln!(
-            "{density}: {rebuild_allocations} allocations in 20 evaluations with 19 rebuilds"
-        );
-        // Without rebuilds: none at all.
-        let before = allocations();
-        for _ in 0..20 {
-            scheme.rhs(0.0, &x, &mut dxdt);
-        }
-        assert_eq!(allocations() - before, 0, "{density}");
-        // Measured: 2 allocations over the 19 rebuilds, made inside `NeighborList::update`
-        // (not investigated further; its parallel build goes through rayon). The scheme's own
-        // buffers are reused: no allocation grows with the number of rebuilds.
-        assert!(
-            rebuild_allocations < 19 / 4,
-            "{density}: {rebuild_allocations}"
-        );
+        assert_no_allocation_after_warm_up(&mut scheme, density);
     }
     rhs_with_shifting_does_not_allocate_after_warm_up();
+    symmetric_pairs_do_not_allocate_after_warm_up();
 }
 
 /// The same with particle shifting (`scenes/taylor_green_sph.toml` at 16², serial path): the
@@ -90,4 +96,22 @@ fn rhs_with_shifting_does_not_allocate_after_warm_up() {
     }
     assert_eq!(allocations() - before, 0);
     assert!(dxdt.iter().all(|v| v.is_finite()));
+}
+
+/// [`assert_no_allocation_after_warm_up`] for the pass that forms each pair once
+/// (`src/scheme/sph/symmetric.rs`: the Taylor–Green scene at 16² without shifting): its
+/// mirrors, formed again at every list rebuild, and its per-entry terms reuse their buffers.
+/// Called from the first test, like the one above.
+fn symmetric_pairs_do_not_allocate_after_warm_up() {
+    let text =
+        include_str!("../scenes/taylor_green_sph.toml").replace("particle_shifting = 0.5\n", "");
+    let sets = vec![
+        "scheme.resolution=16".to_string(),
+        format!("scheme.smoothing_length.fixed={}", 1.0 / 16.0),
+    ];
+    let scene =
+        Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), &text, &sets).unwrap();
+    let mut scheme = build_scheme::<2>(&scene).unwrap();
+    assert!(scheme.uses_symmetric_pairs());
+    assert_no_allocation_after_warm_up(&mut scheme, "symmetric pairs");
 }

@@ -35,7 +35,7 @@ impl Kernel for CubicSpline {
         if r >= 2.0 * h {
             return 0.0;
         }
-        let q = r / h;
+        let q = r * (1.0 / h);
         let shape = if q >= 1.0 {
             let t = 2.0 - q;
             0.25 * t * t * t
@@ -50,7 +50,7 @@ impl Kernel for CubicSpline {
         if r >= 2.0 * h {
             return 0.0;
         }
-        let q = r / h;
+        let q = r * (1.0 / h);
         let slope = if q >= 1.0 {
             let t = 2.0 - q;
             -0.75 * t * t

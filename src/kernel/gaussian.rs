@@ -59,7 +59,7 @@ impl Kernel for Gaussian {
         if r >= CUT_OFF * h {
             return 0.0;
         }
-        let q = r / h;
+        let q = r * (1.0 / h);
         Self::normalisation::<D>() * inverse_volume::<D>(h) * (-q * q).exp()
     }
 
@@ -68,7 +68,7 @@ impl Kernel for Gaussian {
         if r >= CUT_OFF * h {
             return 0.0;
         }
-        let q = r / h;
+        let q = r * (1.0 / h);
         -2.0 * q * Self::normalisation::<D>() * inverse_volume::<D>(h) / h * (-q * q).exp()
     }
 }

@@ -55,7 +55,8 @@ pub trait Kernel: Copy + Send + Sync {
     /// Support radius in units of h: W(r, h) = 0 for r ≥ support()·h.
     fn support(&self) -> f64;
 
-    /// W(r, h) in dimension D.
+    /// W(r, h) in dimension D. The kernels form q = r·(1/h), so that in a pair loop at one h
+    /// the reciprocal is hoisted out and no pair pays a division for q.
     fn value<const D: usize>(&self, r: f64, h: f64) -> f64;
 
     /// ∂W/∂r (r, h) in dimension D.
@@ -499,13 +500,16 @@ mod tests {
             for step in 0..50 {
                 let r = kind.support() * h * step as f64 / 50.0;
                 let scale = h.powi(-(D as i32));
-                let scaled = scale * kind.value::<D>(r / h, 1.0);
+                // q = r·(1/h) as the kernels form it: near the support edge W ∝ (q_max − q)^k
+                // amplifies the last bit of q by far more than 1e-14.
+                let q = r * (1.0 / h);
+                let scaled = scale * kind.value::<D>(q, 1.0);
                 let direct = kind.value::<D>(r, h);
                 assert!(
                     (direct - scaled).abs() <= 1e-14 * direct.abs(),
                     "{kind} d={D} h={h} r={r}: {direct} vs {scaled}"
                 );
-                let scaled_slope = scale / h * kind.derivative::<D>(r / h, 1.0);
+                let scaled_slope = scale / h * kind.derivative::<D>(q, 1.0);
                 let direct_slope = kind.derivative::<D>(r, h);
                 assert!(
                     (direct_slope - scaled_slope).abs() <= 1e-14 * direct_slope.abs(),

@@ -43,7 +43,7 @@ impl Kernel for QuinticSpline {
     /// the branch predictor can learn.
     #[inline]
     fn value<const D: usize>(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         // r < fl(3h) still allows q one ulp above 3; the clamp keeps W ≥ 0 there.
         let t3 = (3.0 - q).max(0.0);
         let t2 = 2.0 - q;
@@ -59,7 +59,7 @@ impl Kernel for QuinticSpline {
     /// Branch-free like [`value`](Self::value).
     #[inline]
     fn derivative<const D: usize>(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         let t3 = (3.0 - q).max(0.0);
         let outermost = -5.0 * pow4(t3);
         let outer = outermost + 30.0 * pow4(2.0 - q);
@@ -104,7 +104,7 @@ mod tests {
         if r >= 3.0 * h {
             return 0.0;
         }
-        let q = r / h;
+        let q = r * (1.0 / h);
         let t3 = (3.0 - q).max(0.0);
         let slope = if q >= 2.0 {
             -5.0 * pow4(t3)
@@ -123,7 +123,7 @@ mod tests {
         if r >= 3.0 * h {
             return 0.0;
         }
-        let q = r / h;
+        let q = r * (1.0 / h);
         let t3 = (3.0 - q).max(0.0);
         let shape = if q >= 2.0 {
             pow4(t3) * t3

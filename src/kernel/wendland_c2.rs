@@ -37,7 +37,7 @@ impl Kernel for WendlandC2 {
         if r >= 2.0 * h {
             return 0.0;
         }
-        let s = 0.5 * r / h;
+        let s = r * (0.5 / h);
         let t = 1.0 - s;
         let shape = if D == 1 {
             t * t * t * (1.0 + 3.0 * s)
@@ -53,7 +53,7 @@ impl Kernel for WendlandC2 {
         if r >= 2.0 * h {
             return 0.0;
         }
-        let s = 0.5 * r / h;
+        let s = r * (0.5 / h);
         let t = 1.0 - s;
         // d/ds of the shape; the chain rule ds/dr = 1/(2h) is the 0.5 below.
         let slope = if D == 1 {

@@ -36,7 +36,7 @@ impl Kernel for WendlandC4 {
         if r >= 2.0 * h {
             return 0.0;
         }
-        let s = 0.5 * r / h;
+        let s = r * (0.5 / h);
         let t = 1.0 - s;
         let t2 = t * t;
         let shape = if D == 1 {
@@ -52,7 +52,7 @@ impl Kernel for WendlandC4 {
         if r >= 2.0 * h {
             return 0.0;
         }
-        let s = 0.5 * r / h;
+        let s = r * (0.5 / h);
         let t = 1.0 - s;
         let t2 = t * t;
         // d/ds of the shape; the chain rule ds/dr = 1/(2h) is the 0.5 below.

@@ -597,7 +597,15 @@ mod tests {
         let f = gradient_scale::<2, _>(&QuinticSpline, r2.sqrt(), h);
         let q = f * r2 / (r2 + DENSITY_DIFFUSION_EPSILON * h * h);
         let expected = -2.0 * delta * h * c * (m / rho_j) * (rho_j - rho_i) * q;
-        let actual = diffusion_rate(delta, m, rho_i, rho_j, c, &pair);
+        let actual = diffusion_rate(
+            delta,
+            rho_i,
+            rho_j,
+            m / rho_j,
+            c,
+            &pair,
+            pair.inverse_regularised_r2(),
+        );
         assert!(
             (actual - expected).abs() <= 1e-14 * expected.abs(),
             "{actual} vs {expected}"

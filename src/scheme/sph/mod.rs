@@ -91,6 +91,7 @@ mod rhs;
 mod scene;
 mod shifting;
 mod sparsity;
+mod symmetric;
 mod thermal_energy;
 mod timestep;
 mod viscosity;
@@ -166,6 +167,11 @@ pub struct SphScheme<const D: usize> {
     /// Per neighbour-list entry, the kernel gradient factor of the last shift pass (particle
     /// shifting only; `rhs::fill_shifts`).
     pair_scales: Vec<f64>,
+    /// Mirrors and pair terms of the rates pass that evaluates each pair once
+    /// (`symmetric.rs`), for the configurations it applies to.
+    symmetric: symmetric::SymmetricPairs<D>,
+    /// Whether the rates pass may evaluate each pair once ([`Self::set_symmetric_pairs`]).
+    symmetric_enabled: bool,
     scratch: Vec<f64>,
     /// The box-volume ratio s of the last evaluation with s free, and the value s is held at
     /// while the couplings outside the sparsity pattern are frozen (`volume_constraint.rs`).
@@ -265,6 +271,8 @@ impl<const D: usize> SphScheme<D> {
                 Vec::new()
             },
             pair_scales: Vec::new(),
+            symmetric: Default::default(),
+            symmetric_enabled: true,
             scratch: vec![0.0; layout.len()],
             rates_evaluated: false,
             post_step_shift: Default::default(),
@@ -344,6 +352,21 @@ impl<const D: usize> SphScheme<D> {
 
     pub fn neighbor_list(&self) -> &NeighborList<D> {
         &self.neighbors
+    }
+
+    /// Sets whether the rates pass evaluates each pair once where the configuration allows it
+    /// (`symmetric.rs`; the default), or every pair from both sides as the general gather
+    /// pass does. The two agree to round-off; the switch is for comparing them (the tests
+    /// and `benches/sph_taylor_green.rs`).
+    pub fn set_symmetric_pairs(&mut self, enabled: bool) {
+        self.symmetric_enabled = enabled;
+    }
+
+    /// Whether the right-hand side evaluates each pair once: the configuration allows it
+    /// (`symmetric::SymmetricPairs::applies`) and [`Self::set_symmetric_pairs`] has not turned
+    /// it off.
+    pub fn uses_symmetric_pairs(&self) -> bool {
+        self.symmetric_enabled && symmetric::SymmetricPairs::applies(&self.view(&self.neighbors))
     }
 
     /// Neighbour-list builds so far (a measure of search work).
@@ -673,7 +696,18 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
             rhs::fill_rates_cached(&view, x, &self.properties, &scales, &mut rates);
             self.pair_scales = scales;
         } else {
-            rhs::fill_rates(&self.view(&self.neighbors), x, &self.properties, &mut rates);
+            let generation = self.total_builds();
+            let mut symmetric = std::mem::take(&mut self.symmetric);
+            let view = self.view(&self.neighbors);
+            if self.symmetric_enabled
+                && symmetric::SymmetricPairs::applies(&view)
+                && symmetric.refresh(&self.neighbors, generation)
+            {
+                rhs::fill_rates_symmetric(&view, x, &self.properties, &mut symmetric, &mut rates);
+            } else {
+                rhs::fill_rates(&view, x, &self.properties, &mut rates);
+            }
+            self.symmetric = symmetric;
         }
         let shifting = self.config.transport_shifting().is_some();
         rhs::write_derivative(self.layout, self.moving, shifting, x, &rates, dxdt);

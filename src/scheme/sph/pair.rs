@@ -25,6 +25,13 @@ pub struct Pair<const D: usize> {
     pub h: f64,
 }
 
+/// The ε of the ε h_ij² added to r² in the second-difference terms, so that they stay
+/// finite as r → 0 (the ε h² of seed eq. 2.12, for the same reason): Morris viscosity
+/// (Morris, Fox & Zhu 1997, who use 0.01) and δ-SPH density diffusion (Molteni & Colagrossi
+/// 2009, likewise) share the value and therefore the reciprocal
+/// [`Pair::inverse_regularised_r2`].
+pub const REGULARISATION: f64 = 0.01;
+
 /// Whether r² lies inside the support of the wider of the two kernels, support·max(h_i, h_j).
 /// Outside, every kernel term of the pair vanishes. Skipping such a pair is exact: its terms
 /// are zero, and the neighbour rows are sorted, so the order of the remaining terms does not
@@ -100,5 +107,12 @@ impl<const D: usize> Pair<D> {
             dv_dot_grad: dot(&dv, &grad),
             h: 0.5 * (h_i + h_j),
         }
+    }
+
+    /// 1/(r² + ε h_ij²) with ε = [`REGULARISATION`]: one division per pair for both the
+    /// viscous and the diffusive term.
+    #[inline(always)]
+    pub fn inverse_regularised_r2(&self) -> f64 {
+        1.0 / (self.r2 + REGULARISATION * self.h * self.h)
     }
 }

@@ -12,6 +12,10 @@
 //! evaluating the kernel a second time (one kernel evaluation per entry and right-hand side).
 //! Cached and recomputed gradients are the same bits, so are the results.
 //!
+//! Where every pair term is symmetric or antisymmetric in (i, j) (equal h, no energy
+//! equation, no transport-velocity shifting), `symmetric.rs` replaces the rates pass by one
+//! that forms each pair once and gives it to both rows; it agrees with this one to round-off.
+//!
 //! With one smoothing length for every pair (a fixed h, no wall velocities, the mass form of
 //! eq. 2.7: [`View::uniform_h`]) both passes take each row in chunks of [`CHUNK`] entries and
 //! three loops per chunk: the geometry of every entry, keeping the pairs within the support
@@ -24,6 +28,15 @@
 //! on one thread, neighbour-list builds included, on a loaded 2-core machine): Taylor–Green
 //! 100² leapfrog without shifting 24.8 → 11.3 ms, RK4 with shifting 85 → 67 ms; 3D box 32³
 //! leapfrog 298 → 152 ms (with the one-pass list build of `neighbors`).
+//!
+//! Per pair, the divisions are one reciprocal 1/(r² + ε h²) shared by the viscous and the
+//! diffusive term ([`Pair::inverse_regularised_r2`]) and the 1/r of the gradient factor; 1/ρ
+//! is formed once per particle ([`Properties::inverse_rho`]) and the kernels scale r by a 1/h
+//! that the compiler hoists out of the loop. The kept pairs of a chunk are compacted without
+//! a jump ([`PairChunk`]), and each task reuses one chunk for all its rows. Measured on an
+//! idle box with the bench (one thread, CPU per step): leapfrog without shifting 10.75 →
+//! 9.49 ms (gather pass), modified_euler_reuse with shifting 18.0 → 15.5 ms, RK4 with
+//! shifting 67 → 58 ms.
 
 use rayon::prelude::*;
 
@@ -80,7 +93,7 @@ pub const PARALLEL_MIN_PARTICLES: usize = 4096;
 
 /// Particles per sequential rayon task of a parallel pass: enough pair work (some 10⁴ pairs in
 /// 2D) to amortise the scheduling, few enough to balance two threads on 4096 particles.
-const PARTICLES_PER_TASK: usize = 256;
+pub(super) const PARTICLES_PER_TASK: usize = 256;
 
 /// Where each field lives in the flat state: positions (n·D, particle-major), velocities
 /// (n·D), then densities (n, continuity only), then specific internal energies (n, ideal gas
@@ -126,13 +139,30 @@ impl Layout {
     }
 }
 
-/// ρ, P, c and P/ρ² of one particle.
+/// ρ, P, c, P/ρ² and 1/ρ of one particle.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Properties {
     pub rho: f64,
     pub pressure: f64,
     pub sound_speed: f64,
     pub pressure_over_rho2: f64,
+    /// 1/ρ, formed once per particle so that the pair terms multiply by V_j = m/ρ_j and by
+    /// the 1/ρ_i + 1/ρ_j of Morris viscosity instead of dividing at every pair.
+    pub inverse_rho: f64,
+}
+
+impl Properties {
+    /// The properties of a particle of density ρ, pressure P and sound speed c.
+    #[inline]
+    pub fn new(rho: f64, pressure: f64, sound_speed: f64) -> Self {
+        Self {
+            rho,
+            pressure,
+            sound_speed,
+            pressure_over_rho2: pressure_over_rho_squared(pressure, rho),
+            inverse_rho: 1.0 / rho,
+        }
+    }
 }
 
 /// dv/dt, dρ/dt, du/dt of one particle, and its shifting velocity δv (zero without
@@ -176,10 +206,10 @@ pub struct View<'a, const D: usize> {
 }
 
 impl<const D: usize> View<'_, D> {
-    fn positions<'x>(&self, x: &'x [f64]) -> &'x [[f64; D]] {
+    pub(super) fn positions<'x>(&self, x: &'x [f64]) -> &'x [[f64; D]] {
         x[..self.layout.velocities()].as_chunks::<D>().0
     }
-    fn velocities<'x>(&self, x: &'x [f64]) -> &'x [[f64; D]] {
+    pub(super) fn velocities<'x>(&self, x: &'x [f64]) -> &'x [[f64; D]] {
         let v = self.layout.velocities();
         x[v..2 * v].as_chunks::<D>().0
     }
@@ -204,12 +234,7 @@ impl<const D: usize> View<'_, D> {
         let rho = raw.max(self.config.positivity_floor);
         let u = self.layout.energies().map_or(0.0, |o| x[o + i].max(0.0));
         let pressure = self.config.eos.pressure(rho, u) + self.config.background_pressure;
-        Properties {
-            rho,
-            pressure,
-            sound_speed: self.config.eos.sound_speed(rho, u),
-            pressure_over_rho2: pressure_over_rho_squared(pressure, rho),
-        }
+        Properties::new(rho, pressure, self.config.eos.sound_speed(rho, u))
     }
 
     /// The pair (i, j) at state x, or `None` beyond the kernel support.
@@ -302,7 +327,7 @@ impl<const D: usize> View<'_, D> {
     /// velocity, so that [`rates_uniform_h`](Self::rates_uniform_h) applies: a fixed h, no
     /// wall velocities (`walls.rs`), and the mass form of eq. 2.7 (whose rate is then
     /// m v_ij·∇W_ij with the pair's gradient).
-    fn uniform_h(&self) -> bool {
+    pub(super) fn uniform_h(&self) -> bool {
         matches!(self.config.smoothing_length, SmoothingLength::Fixed(_))
             && self.wall_velocities.is_empty()
             && (!self.layout.continuity || self.config.continuity_form == ContinuityForm::Mass)
@@ -317,6 +342,7 @@ impl<const D: usize> View<'_, D> {
     /// square roots and divisions of several pairs instead of waiting for each pair's chain
     /// of them before its effects. The same operations in the same order as `rates_from`
     /// (the gradient guard at r = 0 included), so the same bits.
+    #[allow(clippy::too_many_arguments)]
     fn rates_uniform_h<K: Kernel>(
         &self,
         kernel: &K,
@@ -324,11 +350,11 @@ impl<const D: usize> View<'_, D> {
         props: &[Properties],
         scales: Option<&[f64]>,
         i: usize,
+        chunk: &mut PairChunk<D>,
     ) -> Rates<D> {
         let (positions, velocities) = (self.positions(x), self.velocities(x));
         let h = self.h[i];
         let mut terms = RowTerms::new(self, kernel, props, i);
-        let mut chunk = PairChunk::<D>::new();
         let row = self.neighbors.neighbors_of(i);
         let mut next = 0;
         while next < row.len() {
@@ -385,7 +411,7 @@ impl<const D: usize> View<'_, D> {
                 *scale = gradient_scale::<D, K>(kernel, r, h_i);
             }
             let w_ratio = kernel.value::<D>(r, h_i) * inverse_w_spacing;
-            let weight = shift_weight(m / props[j].rho, w_ratio);
+            let weight = shift_weight(m * props[j].inverse_rho, w_ratio);
             for (s, g) in sum.iter_mut().zip(&grad) {
                 *s += weight * g;
             }
@@ -403,6 +429,7 @@ impl<const D: usize> View<'_, D> {
         props: &[Properties],
         i: usize,
         scales: &mut [f64],
+        chunk: &mut PairChunk<D>,
     ) -> [f64; D] {
         let velocity_scale = self.config.particle_shifting.unwrap_or(0.0);
         let m = self.mass;
@@ -413,7 +440,6 @@ impl<const D: usize> View<'_, D> {
         let row = self.neighbors.neighbors_of(i);
         scales.fill(f64::NAN);
         let mut sum = [0.0; D];
-        let mut chunk = PairChunk::<D>::new();
         let mut w = [0.0; CHUNK];
         let mut next = 0;
         while next < row.len() {
@@ -432,7 +458,8 @@ impl<const D: usize> View<'_, D> {
                 .zip(&chunk.grad)
                 .take(chunk.len);
             for ((&j, &w_j), grad) in kept {
-                let weight = shift_weight(m / props[j as usize].rho, w_j * inverse_w_spacing);
+                let weight =
+                    shift_weight(m * props[j as usize].inverse_rho, w_j * inverse_w_spacing);
                 for (s, g) in sum.iter_mut().zip(grad) {
                     *s += weight * g;
                 }
@@ -515,8 +542,14 @@ impl<'a, const D: usize> RowTerms<'a, D> {
         let p_i = &self.p_i;
         let p_j = &props[j];
         let out = &mut self.out;
+        // Shared by the diffusion and the viscous term (`viscous` has the pair's geometry).
+        let inverse_r2 = if self.nu.is_some() || self.density_diffusion.is_some() {
+            pair.inverse_regularised_r2()
+        } else {
+            0.0
+        };
         if self.shifting {
-            self.minus_velocity_gradient.add(pair, m / p_j.rho);
+            self.minus_velocity_gradient.add(pair, m * p_j.inverse_rho);
         }
         let pi = match self.artificial_viscosity {
             Some(av) => av.pi(
@@ -554,11 +587,13 @@ impl<'a, const D: usize> RowTerms<'a, D> {
             }
             if let Some(delta) = self.density_diffusion {
                 let c = 0.5 * (p_i.sound_speed + p_j.sound_speed);
-                out.density += diffusion_rate(delta, m, p_i.rho, p_j.rho, c, pair);
+                let volume_j = m * p_j.inverse_rho;
+                out.density +=
+                    diffusion_rate(delta, p_i.rho, p_j.rho, volume_j, c, pair, inverse_r2);
             }
         }
         if let Some(nu) = self.nu {
-            let k = morris_factor(nu, p_i.rho, p_j.rho, viscous);
+            let k = morris_factor(nu, p_i.inverse_rho, p_j.inverse_rho, viscous, inverse_r2);
             let heating = add_viscous_force(&mut out.acceleration, m, k, viscous);
             if self.energy {
                 out.energy += heating;
@@ -591,18 +626,26 @@ const CHUNK: usize = 32;
 
 /// The pairs within the support among consecutive entries of one row: neighbour index,
 /// x_i − x_j, r², and ∇W_ij (or, before [`gradients`](Self::gradients), the cached factor).
-struct PairChunk<const D: usize> {
-    len: usize,
-    neighbor: [u32; CHUNK],
+/// One per task of a pass, reused from row to row (only its first `len` entries are read, so
+/// nothing is cleared between rows: zeroing its 2 KiB per row was 7 % of a right-hand side).
+pub struct PairChunk<const D: usize> {
+    pub(super) len: usize,
+    pub(super) neighbor: [u32; CHUNK],
     /// Position of each kept pair in the row (for the per-entry factor cache).
-    entry: [u32; CHUNK],
-    dx: [[f64; D]; CHUNK],
-    r2: [f64; CHUNK],
+    pub(super) entry: [u32; CHUNK],
+    pub(super) dx: [[f64; D]; CHUNK],
+    pub(super) r2: [f64; CHUNK],
     /// r = √r² (set by [`gradients`](Self::gradients)).
     r: [f64; CHUNK],
     /// The factor s of ∇W_ij = s (x_i − x_j).
     scale: [f64; CHUNK],
-    grad: [[f64; D]; CHUNK],
+    pub(super) grad: [[f64; D]; CHUNK],
+}
+
+impl<const D: usize> Default for PairChunk<D> {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl<const D: usize> PairChunk<D> {
@@ -625,7 +668,7 @@ impl<const D: usize> PairChunk<D> {
     /// cached factor of each when `scales` is given; returns the next entry to read.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn gather<K: Kernel>(
+    pub(super) fn gather<K: Kernel>(
         &mut self,
         domain: &Domain<D>,
         positions: &[[f64; D]],
@@ -637,32 +680,35 @@ impl<const D: usize> PairChunk<D> {
         scales: Option<&[f64]>,
     ) -> usize {
         let x_i = &positions[i];
-        self.len = 0;
+        let mut len = 0;
         let mut entry = first;
-        while entry < row.len() && self.len < CHUNK {
-            let j = row[entry];
+        for &j in &row[first..] {
+            if len == CHUNK {
+                break;
+            }
             let dx = domain.displacement(x_i, &positions[j as usize]);
             let r2 = crate::euler::dot(&dx, &dx);
-            if within_support(kernel, r2, h, h) {
-                let k = self.len;
-                self.neighbor[k] = j;
-                self.entry[k] = entry as u32;
-                self.dx[k] = dx;
-                self.r2[k] = r2;
-                if let Some(scales) = scales {
-                    self.scale[k] = scales[entry];
-                }
-                self.len += 1;
+            // Written at `len` whether kept or not, and kept by advancing `len`: no jump on
+            // a condition that 26 of 44 entries meet in no learnable order (a skin entry is
+            // overwritten by the next one).
+            self.neighbor[len] = j;
+            self.entry[len] = entry as u32;
+            self.dx[len] = dx;
+            self.r2[len] = r2;
+            if let Some(scales) = scales {
+                self.scale[len] = scales[entry];
             }
+            len += within_support(kernel, r2, h, h) as usize;
             entry += 1;
         }
+        self.len = len;
         entry
     }
 
     /// ∇W_ij = s_ij (x_i − x_j) of the kept pairs with s = (∂W/∂r)/r, zero at r = 0
     /// ([`symmetrised_gradient`] with equal h).
     #[inline(always)]
-    fn gradients<K: Kernel>(&mut self, kernel: &K, h: f64) {
+    pub(super) fn gradients<K: Kernel>(&mut self, kernel: &K, h: f64) {
         for k in 0..self.len {
             let r = self.r2[k].sqrt();
             let scale = gradient_scale::<D, K>(kernel, r, h);
@@ -710,6 +756,28 @@ fn fill_each<T: Send>(out: &mut [T], value_of: impl Fn(usize) -> T + Sync) {
     }
 }
 
+/// [`fill_each`] with a scratch value per task (`scratch()` made once per sequential run of
+/// particles, passed to every `value_of` of that run), so that per-row buffers are not set up
+/// for every particle. The scratch carries no result from one particle to the next, so the
+/// result still does not depend on the thread count.
+fn fill_each_with<T: Send, S>(
+    out: &mut [T],
+    scratch: impl Fn() -> S + Sync + Send,
+    value_of: impl Fn(&mut S, usize) -> T + Sync,
+) {
+    if out.len() >= PARALLEL_MIN_PARTICLES {
+        out.par_iter_mut()
+            .with_min_len(PARTICLES_PER_TASK)
+            .enumerate()
+            .for_each_init(scratch, |s, (i, v)| *v = value_of(s, i));
+    } else {
+        let mut s = scratch();
+        for (i, v) in out.iter_mut().enumerate() {
+            *v = value_of(&mut s, i);
+        }
+    }
+}
+
 /// Pass 1: properties of every particle.
 pub fn fill_properties<const D: usize>(view: &View<D>, x: &[f64], props: &mut [Properties]) {
     fill_each(props, |i| view.properties(x, i));
@@ -735,15 +803,15 @@ pub fn fill_shifts<const D: usize>(
     };
     let uniform_h = view.uniform_h();
     with_kernel!(view.config.kernel, |kernel| {
-        split_rows(
+        split_rows_of(
             0,
             offsets,
             &mut shifts[..moving],
             rows,
             grain,
-            &|i, shift, row| {
+            &|i, shift, row, chunk: &mut PairChunk<D>| {
                 *shift = if uniform_h {
-                    view.shift_and_scales_uniform_h(kernel, x, props, i, row)
+                    view.shift_and_scales_uniform_h(kernel, x, props, i, row, chunk)
                 } else {
                     view.shift_and_scales(kernel, x, props, i, row)
                 };
@@ -752,27 +820,32 @@ pub fn fill_shifts<const D: usize>(
     });
 }
 
-/// Calls `visit(i, &mut items[i − first], row_i)` for the particles `first..first + items.len()`
-/// with `rows` the concatenated rows from `offsets[0]` (`offsets`: their row starts and the end),
-/// splitting in halves with `rayon::join` down to `grain` particles, so that each task owns
-/// disjoint slices. Every call depends only on its particle, so the result is the same for any
-/// number of threads.
-fn split_rows<T: Send, F: Fn(usize, &mut T, &mut [f64]) + Sync>(
+/// Calls `visit(i, &mut items[i − first], row_i, scratch)` for the particles
+/// `first..first + items.len()` with `rows` the concatenated rows from `offsets[0]` (`offsets`:
+/// their row starts and the end), splitting in halves with `rayon::join` down to `grain`
+/// particles, so that each task owns disjoint slices; each such run of particles shares one
+/// `S::default()` scratch. Every call depends only on its particle, so the result is the same
+/// for any number of threads.
+pub(super) fn split_rows_of<T: Send, R: Send, S, F: Fn(usize, &mut T, &mut [R], &mut S) + Sync>(
     first: usize,
     offsets: &[usize],
     items: &mut [T],
-    rows: &mut [f64],
+    rows: &mut [R],
     grain: usize,
     visit: &F,
-) {
+) where
+    S: Default,
+{
     let count = items.len();
     if count <= grain {
         let base = offsets[0];
+        let mut scratch = S::default();
         for (k, item) in items.iter_mut().enumerate() {
             visit(
                 first + k,
                 item,
                 &mut rows[offsets[k] - base..offsets[k + 1] - base],
+                &mut scratch,
             );
         }
         return;
@@ -781,9 +854,9 @@ fn split_rows<T: Send, F: Fn(usize, &mut T, &mut [f64]) + Sync>(
     let (left, right) = items.split_at_mut(middle);
     let (left_rows, right_rows) = rows.split_at_mut(offsets[middle] - offsets[0]);
     rayon::join(
-        || split_rows(first, &offsets[..=middle], left, left_rows, grain, visit),
+        || split_rows_of(first, &offsets[..=middle], left, left_rows, grain, visit),
         || {
-            split_rows(
+            split_rows_of(
                 first + middle,
                 &offsets[middle..],
                 right,
@@ -805,14 +878,29 @@ pub fn fill_rates<const D: usize>(
     let uniform_h = view.uniform_h();
     with_kernel!(view.config.kernel, |kernel| {
         let (positions, velocities) = (view.positions(x), view.velocities(x));
-        fill_each(rates, |i| {
+        fill_each_with(rates, PairChunk::default, |chunk, i| {
             if uniform_h {
-                return view.rates_uniform_h(kernel, x, props, None, i);
+                return view.rates_uniform_h(kernel, x, props, None, i, chunk);
             }
             view.rates_from(kernel, props, velocities, i, |_, j| {
                 view.pair_of(kernel, positions, velocities, i, j)
             })
         });
+    });
+}
+
+/// Pass 2 by [`SymmetricPairs`](super::symmetric::SymmetricPairs), each pair evaluated once
+/// (for a configuration it [`applies`](super::symmetric::SymmetricPairs::applies) to, with
+/// its mirrors current).
+pub fn fill_rates_symmetric<const D: usize>(
+    view: &View<D>,
+    x: &[f64],
+    props: &[Properties],
+    symmetric: &mut super::symmetric::SymmetricPairs<D>,
+    rates: &mut [Rates<D>],
+) {
+    with_kernel!(view.config.kernel, |kernel| {
+        symmetric.fill_rates(kernel, view, x, props, rates)
     });
 }
 
@@ -827,10 +915,10 @@ pub fn fill_rates_cached<const D: usize>(
     let uniform_h = view.uniform_h();
     with_kernel!(view.config.kernel, |kernel| {
         let offsets = view.neighbors.offsets();
-        fill_each(rates, |i| {
+        fill_each_with(rates, PairChunk::default, |chunk, i| {
             let row_scales = &scales[offsets[i]..offsets[i + 1]];
             if uniform_h {
-                return view.rates_uniform_h(kernel, x, props, Some(row_scales), i);
+                return view.rates_uniform_h(kernel, x, props, Some(row_scales), i, chunk);
             }
             view.rates_cached(kernel, x, props, row_scales, i)
         });
@@ -874,7 +962,7 @@ pub fn fill_shift_corrections<const D: usize>(
                     let grad = dx.map(|c| c * scale);
                     Pair::from_gradient(dx, r2, dv, grad, view.h[i], view.h[j])
                 };
-                minus_velocity_gradient.add(&pair, m / props[j].rho);
+                minus_velocity_gradient.add(&pair, m * props[j].inverse_rho);
                 if continuity {
                     let delta_v_j = &view.shifts[j];
                     for k in 0..D {

@@ -13,15 +13,22 @@
 use super::pair::Pair;
 use crate::euler::dot;
 
-/// The factor 0.01 h² that keeps the term finite as r → 0 (Morris et al. 1997).
-pub const MORRIS_REGULARISATION: f64 = 0.01;
+/// The factor 0.01 of the 0.01 h² that keeps the term finite as r → 0 (Morris et al. 1997;
+/// shared with the δ-SPH diffusion, `pair::REGULARISATION`).
+pub const MORRIS_REGULARISATION: f64 = super::pair::REGULARISATION;
 
-/// K_ij = ν (ρ_i + ρ_j) / (ρ_i ρ_j) · (x_ij·∇W_ij) / (r² + 0.01 h²), symmetric in (i, j).
+/// K_ij = ν (1/ρ_i + 1/ρ_j) · (x_ij·∇W_ij) / (r² + 0.01 h²), symmetric in (i, j), from the
+/// particles' 1/ρ and the pair's `inverse_r2` = [`Pair::inverse_regularised_r2`] (no division
+/// of its own; ν (ρ_i + ρ_j)/(ρ_i ρ_j) = ν (1/ρ_i + 1/ρ_j)).
 #[inline]
-pub fn morris_factor<const D: usize>(nu: f64, rho_i: f64, rho_j: f64, pair: &Pair<D>) -> f64 {
-    // One division per pair: ν (ρ_i + ρ_j) (x_ij·∇W_ij) / (ρ_i ρ_j (r² + 0.01 h²)).
-    nu * (rho_i + rho_j) * dot(&pair.dx, &pair.grad)
-        / (rho_i * rho_j * (pair.r2 + MORRIS_REGULARISATION * pair.h * pair.h))
+pub fn morris_factor<const D: usize>(
+    nu: f64,
+    inverse_rho_i: f64,
+    inverse_rho_j: f64,
+    pair: &Pair<D>,
+    inverse_r2: f64,
+) -> f64 {
+    nu * (inverse_rho_i + inverse_rho_j) * dot(&pair.dx, &pair.grad) * inverse_r2
 }
 
 /// Adds m_j K_ij v_ij to the acceleration and returns the heating −½ m_j K_ij |v_ij|².

@@ -38,7 +38,6 @@
 //! shifting; scenes/README.md).
 //! The sum runs in particle order, serially, so the result is independent of the thread count.
 
-use super::momentum::pressure_over_rho_squared;
 use super::rhs::Properties;
 use super::SphConfig;
 
@@ -62,12 +61,7 @@ pub fn apply<const D: usize>(
         let rho = s * p.rho;
         let u = energies.map_or(0.0, |e| e[i].max(0.0));
         let pressure = config.eos.pressure(rho, u) + config.background_pressure;
-        *p = Properties {
-            rho,
-            pressure,
-            sound_speed: config.eos.sound_speed(rho, u),
-            pressure_over_rho2: pressure_over_rho_squared(pressure, rho),
-        };
+        *p = Properties::new(rho, pressure, config.eos.sound_speed(rho, u));
     }
 }
 
@@ -96,12 +90,7 @@ mod tests {
         .unwrap();
         // 200 particles of mass 0.01 fill |Ω| = 2 at ρ = 1; a uniform drift to 1.003.
         let mass = 0.01;
-        let drifted = Properties {
-            rho: 1.003,
-            pressure: eos.pressure(1.003, 0.0),
-            sound_speed: 100.0,
-            pressure_over_rho2: 0.0,
-        };
+        let drifted = Properties::new(1.003, eos.pressure(1.003, 0.0), 100.0);
         let mut props = vec![drifted; 200];
         let s = volume_ratio(&config, mass, &props);
         apply(&config, s, None, &mut props);

@@ -75,7 +75,6 @@
 //! is the next step).
 
 use super::eos::EquationOfState;
-use super::momentum::pressure_over_rho_squared;
 use super::pair::Pair;
 use super::rhs::{Properties, View};
 use crate::euler::dot;
@@ -214,12 +213,7 @@ impl<const D: usize> View<'_, D> {
             .density_at_pressure(pressure)
             .unwrap_or(shepard_rho)
             .max(self.config.positivity_floor);
-        let properties = Properties {
-            rho,
-            pressure,
-            sound_speed: sound / weight,
-            pressure_over_rho2: pressure_over_rho_squared(pressure, rho),
-        };
+        let properties = Properties::new(rho, pressure, sound / weight);
         (properties, Some(velocity.map(|v| v / weight)))
     }
 

@@ -102,7 +102,13 @@ impl<const D: usize> View<'_, D> {
                 let mut a_i = [0.0; D];
                 add_pressure_force(&mut a_i, m, factor, &pair);
                 if let Some(nu) = self.config.viscosity {
-                    let k = morris_factor(nu, p_i.rho, p_w.rho, &pair);
+                    let k = morris_factor(
+                        nu,
+                        p_i.inverse_rho,
+                        p_w.inverse_rho,
+                        &pair,
+                        pair.inverse_regularised_r2(),
+                    );
                     add_viscous_force(&mut a_i, m, k, &pair);
                 }
                 for (f, a) in on_particle.iter_mut().zip(&a_i) {

@@ -74,7 +74,8 @@ impl<const D: usize> Default for PairTerms<D> {
 /// between evaluations (the mirrors until the list is rebuilt).
 #[derive(Clone, Debug, Default)]
 pub struct SymmetricPairs<const D: usize> {
-    /// For entry e = (i, j), the entry (j, i) of row j.
+    /// For entry e = (i, j) with j < i, the entry (j, i) of row j (pass 2 reads the terms
+    /// there; the entries j > i hold their own terms and no mirror).
     mirror: Vec<u32>,
     /// Per row, the next unassigned entry below the diagonal (while the mirrors are formed).
     cursor: Vec<usize>,
@@ -120,7 +121,6 @@ impl<const D: usize> SymmetricPairs<D> {
                 if m >= offsets[j + 1] || neighbors[m] as usize != i {
                     return false;
                 }
-                self.mirror[e] = m as u32;
                 self.mirror[m] = e as u32;
                 self.cursor[j] += 1;
             }

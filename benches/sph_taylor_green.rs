@@ -15,12 +15,15 @@
 //! Without shifting the rates pass forms each pair once (`src/scheme/sph/symmetric.rs`); the
 //! `leapfrog_gather` case turns that off (`SphScheme::set_symmetric_pairs`), so the ratio of
 //! the two leapfrog lines is its speed-up, measured in one run. Measured on an idle box
-//! (load 0–1, two runs), 2 threads: leapfrog 4.70–4.81 ms/step wall (2.13e6–2.08e6
-//! particle-steps/s, 7.1–6.9× PySPH's 3e5), gather 5.25–5.52 ms (1.90e6–1.81e6); one thread
-//! 8.90–9.25 against 9.14–9.49 ms. 3D box, one thread: 130 against 143 ms per step; 2 threads:
-//! 71.8 against 72.4 ms. The shifted cases keep the gather pass (their terms are not
-//! pair-symmetric): modified_euler_reuse with shifting 8.70–8.76 ms/step on 2 threads (1.15e6,
-//! 3.8×), RK4 30.3–32.0 ms.
+//! (load 0–1, two runs), 2 threads: leapfrog 4.04–4.14 ms/step wall (2.48e6–2.42e6
+//! particle-steps/s, 8.3–8.1× PySPH's 3e5), gather 5.15–5.30 ms (1.94e6–1.89e6); one thread
+//! 7.04–7.18 against 8.77–10.0 ms. 3D box, one thread: 121–124 against 143–145 ms per step;
+//! 2 threads: 70.6–71.3 against 72.3–74.0 ms. The shifted cases keep the gather pass (their
+//! terms are not pair-symmetric): modified_euler_reuse with shifting 8.41–8.58 ms/step on 2
+//! threads (1.19e6–1.17e6, 3.9×), RK4 29.8–31.4 ms. (Session 8, before the fused sweep of
+//! `symmetric.rs` and the half-scan list build: leapfrog 4.70–4.81 ms, 7.1–6.9×.) The
+//! neighbour list alone (`neighbor_build`, below): 7.0 ms per build on one thread, 4.5 ms
+//! on two (its transposition is serial), rebuilt every ~8 leapfrog steps.
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the
@@ -44,6 +47,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use pmol::neighbors::NeighborList;
 use pmol::scene::Scene;
 use pmol::scheme::sph::{build_scheme, SphScheme};
 use pmol_integrators::explicit::ExplicitStepper;
@@ -372,5 +376,48 @@ fn box_3d(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, taylor_green_2d, box_3d);
+/// One build of the neighbour list (`NeighborList::update`, cells, the half scan, the
+/// transposition and the mirrors) for the Taylor–Green 100² lattice with the scheme's cut-off
+/// and skin, on 1 and 2 threads: the least of five batches of five builds is printed, then
+/// criterion times one build. The list is rebuilt every ~8 leapfrog steps on this case.
+fn neighbor_build(c: &mut Criterion) {
+    let scene = taylor_green_scene(100, "");
+    let scheme = build_scheme::<2>(&scene).unwrap();
+    let x = scheme.initial_state();
+    let (positions, _) = x[..scheme.moving() * 2].as_chunks::<2>();
+    let template = scheme.neighbor_list();
+    let mut group = c.benchmark_group("sph_2d_taylor_green_100x100_neighbor_build");
+    group.sample_size(20);
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut list =
+            NeighborList::new(*template.domain(), template.cutoff(), template.skin()).unwrap();
+        pool.install(|| list.update(positions).unwrap());
+        let best = (0..5)
+            .map(|_| {
+                let start = Instant::now();
+                for _ in 0..5 {
+                    pool.install(|| list.update(positions).unwrap());
+                }
+                start.elapsed().as_secs_f64() / 5.0
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "sph_2d_taylor_green_100x100_neighbor_build, {threads} thread(s): {:.3} ms per build \
+             ({} particles, {} entries)",
+            1e3 * best,
+            positions.len(),
+            list.neighbors().len()
+        );
+        group.bench_with_input(BenchmarkId::new("threads", threads), &threads, |b, _| {
+            b.iter(|| pool.install(|| list.update(positions).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, neighbor_build, taylor_green_2d, box_3d);
 criterion_main!(benches);

@@ -1,6 +1,7 @@
 //! The SPH right-hand side allocates nothing after warm-up while its neighbour list stays valid
-//! (serial path, below `PARALLEL_MIN_PARTICLES`); when it must rebuild the list for moved
-//! positions, the only allocations are a few inside the neighbour search (measured below).
+//! (serial path, below `PARALLEL_MIN_PARTICLES`, and the parallel symmetric pass); when it
+//! must rebuild the list for moved positions, at most a few allocations inside the neighbour
+//! search are allowed (measured below).
 
 use std::path::Path;
 
@@ -17,10 +18,11 @@ static GLOBAL: Counting = Counting;
 
 /// Warms `scheme` up at its initial state x and at x shifted by the list's skin, then counts
 /// the allocations of 20 evaluations that alternate between the two (19 list rebuilds) and of
-/// 20 at x alone (none): with no rebuild nothing may allocate, and the rebuilds only the few
-/// allocations inside `NeighborList::update` (measured: 2 over the 19 rebuilds, not
-/// investigated further; its parallel build goes through rayon). The scheme's own buffers are
-/// reused: no allocation grows with the number of rebuilds.
+/// 20 at x alone (none): with no rebuild nothing may allocate, and the rebuilds at most a few
+/// allocations inside `NeighborList::update`, whose parallel build goes through rayon
+/// (measured: 0 over the 19 rebuilds in every case since the build that scans each pair
+/// once; 2 with the build before it, not investigated). The scheme's own buffers are reused:
+/// no allocation grows with the number of rebuilds.
 fn assert_no_allocation_after_warm_up<const D: usize>(scheme: &mut SphScheme<D>, label: &str) {
     let x = scheme.initial_state();
     // The same state shifted by more than half the skin: the list must be rebuilt.
@@ -99,19 +101,32 @@ fn rhs_with_shifting_does_not_allocate_after_warm_up() {
 }
 
 /// [`assert_no_allocation_after_warm_up`] for the pass that forms each pair once
-/// (`src/scheme/sph/symmetric.rs`: the Taylor–Green scene at 16² without shifting): its
-/// mirrors, formed again at every list rebuild, and its per-entry terms reuse their buffers.
-/// Called from the first test, like the one above.
+/// (`src/scheme/sph/symmetric.rs`: the Taylor–Green scene without shifting) at 16² (serial)
+/// and at 64² in a pool of two threads (4096 particles: the rows swept in one block per
+/// thread, the deferred rows after them): its per-entry terms and the list's mirrors, formed
+/// again at every list rebuild, reuse their buffers. Called from the first test, like the one
+/// above.
 fn symmetric_pairs_do_not_allocate_after_warm_up() {
     let text =
         include_str!("../scenes/taylor_green_sph.toml").replace("particle_shifting = 0.5\n", "");
-    let sets = vec![
-        "scheme.resolution=16".to_string(),
-        format!("scheme.smoothing_length.fixed={}", 1.0 / 16.0),
-    ];
-    let scene =
-        Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), &text, &sets).unwrap();
-    let mut scheme = build_scheme::<2>(&scene).unwrap();
-    assert!(scheme.uses_symmetric_pairs());
-    assert_no_allocation_after_warm_up(&mut scheme, "symmetric pairs");
+    let scheme_at = |resolution: usize| {
+        let sets = vec![
+            format!("scheme.resolution={resolution}"),
+            format!("scheme.smoothing_length.fixed={}", 1.0 / resolution as f64),
+        ];
+        let scene =
+            Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), &text, &sets).unwrap();
+        let scheme = build_scheme::<2>(&scene).unwrap();
+        assert!(scheme.uses_symmetric_pairs());
+        scheme
+    };
+    assert_no_allocation_after_warm_up(&mut scheme_at(16), "symmetric pairs, serial");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let mut scheme = scheme_at(64);
+    pool.install(|| {
+        assert_no_allocation_after_warm_up(&mut scheme, "symmetric pairs, two threads in blocks")
+    });
 }

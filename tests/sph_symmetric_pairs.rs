@@ -185,36 +185,64 @@ fn energy_equation_and_transport_shifting_keep_the_gather_pass() {
     );
 }
 
-#[test]
-fn symmetric_pass_is_bit_identical_on_one_and_two_threads() {
+/// The Taylor–Green scene without shifting at 64² = 4096 particles, the size from which the
+/// passes run in parallel, at a perturbed state, inside a pool of `threads` threads.
+fn in_pool_at_64<T: Send>(
+    threads: usize,
+    run: impl FnOnce(&mut SphScheme<2>, &[f64]) -> T + Send,
+) -> T {
     let text = TAYLOR_GREEN.replace("particle_shifting = 0.5\n", "");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let scene = scene(
+            &text,
+            &[
+                "scheme.resolution=64",
+                "scheme.smoothing_length.fixed=0.015625",
+            ],
+        );
+        let mut scheme = build_scheme::<2>(&scene).unwrap();
+        let x = perturbed(&scheme, 1.0 / 64.0);
+        run(&mut scheme, &x)
+    })
+}
+
+#[test]
+fn symmetric_pass_is_bit_identical_on_one_two_and_three_threads() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            // 64² = 4096 particles, the size from which the passes run in parallel.
-            let scene = scene(
-                &text,
-                &[
-                    "scheme.resolution=64",
-                    "scheme.smoothing_length.fixed=0.015625",
-                ],
-            );
-            let mut scheme = build_scheme::<2>(&scene).unwrap();
+        in_pool_at_64(threads, |scheme, x| {
             assert!(scheme.uses_symmetric_pairs());
-            let x = perturbed(&scheme, 1.0 / 64.0);
             let mut dxdt = vec![0.0; x.len()];
-            scheme.rhs(0.0, &x, &mut dxdt);
+            scheme.rhs(0.0, x, &mut dxdt);
             dxdt
         })
     };
     let one = run(1);
-    let two = run(2);
     assert!(one.iter().any(|v| v.abs() > 1e-3));
-    assert!(one
-        .iter()
-        .zip(&two)
-        .all(|(a, b)| a.to_bits() == b.to_bits()));
+    for threads in [2, 3] {
+        let many = run(threads);
+        assert!(
+            one.iter()
+                .zip(&many)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{threads} threads"
+        );
+    }
+}
+
+/// In parallel the rows are swept in one block per thread, and the rows with a neighbour
+/// j < i in an earlier block are finished after all blocks: with the blocks cut at different
+/// rows (2 and 3 threads) the pass still agrees with the gather pass.
+#[test]
+fn symmetric_pass_swept_in_blocks_agrees_with_the_gather_pass() {
+    for threads in [2, 3] {
+        in_pool_at_64(threads, |scheme, x| {
+            let (symmetric, gather) = both_passes(scheme, x);
+            let n = scheme.moving();
+            assert_agree(&symmetric, &gather, &[2 * n..4 * n, 4 * n..5 * n]);
+        });
+    }
 }

@@ -7,13 +7,26 @@ use super::{norm_squared, Domain, NeighborError};
 /// are made wider than the cut-off, which stays correct and only adds candidates.
 pub const MAX_CELLS: usize = 1 << 21;
 
-/// Cells are made at least (1 + 10⁻⁶)·radius wide. Two particles closer than the radius are
-/// then in adjacent cells even after rounding in the cell-coordinate arithmetic, which is
+/// Cells are made at least (1 + 10⁻⁶)·radius / reach wide. Two particles closer than the
+/// radius are then at most `reach` cells apart even after rounding in the cell-coordinate arithmetic, which is
 /// O(10⁻¹⁰) cell widths for the largest grids.
 const WIDTH_MARGIN: f64 = 1.0 + 1e-6;
 
-/// Particles binned into a uniform grid over a [`Domain`] with cells at least `radius` wide, so
-/// every pair closer than `radius` lies in the same or in adjacent cells (3^D stencil).
+/// The largest stencil reach [`CellList::with_reach`] takes.
+pub const MAX_REACH: usize = 2;
+
+/// Cells per axis of the widest stencil.
+const STENCIL: usize = 2 * MAX_REACH + 1;
+
+/// Particles binned into a uniform grid over a [`Domain`] with cells at least `radius / reach`
+/// wide, so every pair closer than `radius` lies within `reach` cells of each other on every
+/// axis ((2 reach + 1)^D stencil; reach 1 or 2).
+///
+/// Why reach 2: a particle's candidates fill its stencil, (2 reach + 1)^D cells of
+/// (radius / reach)^D, while its neighbours fill a disk of π r² (2D) or a ball of 4.19 r³:
+/// the stencil holds 9 r² with reach 1 and 6.25 r² with reach 2 in 2D, 27 r³ and 15.6 r³ in
+/// 3D, at the price of more (smaller) cells to visit. The neighbour list (`NeighborList`)
+/// takes reach 2, because the distance test per candidate dominates its build.
 ///
 /// - Open axes: particles outside [lo, hi) are clamped into the edge cells. Clamping is
 ///   monotone and never increases the cell distance of two particles, so no pair is lost; a
@@ -30,6 +43,8 @@ const WIDTH_MARGIN: f64 = 1.0 + 1e-6;
 pub struct CellList<const D: usize> {
     domain: Domain<D>,
     radius: f64,
+    /// Stencil cells on each side of a cell (cells are at least radius / reach wide).
+    reach: usize,
     cells_per_axis: [usize; D],
     /// n_a / L_a: converts an offset from `lo` into a cell coordinate.
     cells_per_length: [f64; D],
@@ -40,12 +55,21 @@ pub struct CellList<const D: usize> {
 }
 
 impl<const D: usize> CellList<D> {
-    /// A grid for pairs closer than `radius`. On a periodic axis `radius` must not exceed half
-    /// the period (see [`NeighborError::SearchRadiusExceedsHalfPeriod`]).
+    /// A grid for pairs closer than `radius` with cells at least `radius` wide (3^D stencil).
+    /// On a periodic axis `radius` must not exceed half the period (see
+    /// [`NeighborError::SearchRadiusExceedsHalfPeriod`]).
     pub fn new(domain: Domain<D>, radius: f64) -> Result<Self, NeighborError> {
+        Self::with_reach(domain, radius, 1)
+    }
+
+    /// A grid for pairs closer than `radius` with cells at least `radius / reach` wide,
+    /// `reach` (1 or 2, clamped) cells on each side in the stencil.
+    pub fn with_reach(domain: Domain<D>, radius: f64, reach: usize) -> Result<Self, NeighborError> {
         if !(radius.is_finite() && radius > 0.0) {
             return Err(NeighborError::InvalidCutoff { cutoff: radius });
         }
+        let reach = reach.clamp(1, MAX_REACH);
+        let width = radius / reach as f64;
         let mut cells_per_axis = [1; D];
         for (axis, cells) in cells_per_axis.iter_mut().enumerate() {
             let length = domain.lengths()[axis];
@@ -56,7 +80,7 @@ impl<const D: usize> CellList<D> {
                     period: length,
                 });
             }
-            let fitting = (length / (radius * WIDTH_MARGIN)).floor();
+            let fitting = (length / (width * WIDTH_MARGIN)).floor();
             *cells = fitting.clamp(1.0, MAX_CELLS as f64) as usize;
         }
         while cells_per_axis
@@ -75,6 +99,7 @@ impl<const D: usize> CellList<D> {
         Ok(Self {
             domain,
             radius,
+            reach,
             cells_per_axis,
             cells_per_length,
             cell_start: vec![0; total + 1],
@@ -150,11 +175,11 @@ impl<const D: usize> CellList<D> {
     /// distinct neighbours), in a fixed order.
     #[inline]
     pub fn for_each_candidate(&self, cell: usize, mut visit: impl FnMut(u32)) {
-        let mut stencil = [([0usize; 3], 0usize); D];
+        let mut stencil = [([0usize; STENCIL], 0usize); D];
         let mut rest = cell;
         for (axis, axis_cells) in stencil.iter_mut().enumerate() {
             let n = self.cells_per_axis[axis];
-            *axis_cells = axis_stencil(rest % n, n, self.domain.periodic()[axis]);
+            *axis_cells = axis_stencil(rest % n, n, self.domain.periodic()[axis], self.reach);
             rest /= n;
         }
         let mut pick = [0usize; D];
@@ -181,11 +206,12 @@ impl<const D: usize> CellList<D> {
         }
     }
 
-    /// Calls `visit(j)` for every particle j ≠ i with minimum-image |x_i − x_j|² <
-    /// `radius_squared`. `positions` must be the slice last passed to [`bin`](Self::bin) and
-    /// `radius_squared` at most the grid's radius squared.
+    /// Calls `visit(j)` for every particle j > i with minimum-image |x_i − x_j|² <
+    /// `radius_squared` (each pair once; the distance is not formed for j ≤ i). `positions`
+    /// must be the slice last passed to [`bin`](Self::bin) and `radius_squared` at most the
+    /// grid's radius squared.
     #[inline]
-    pub(crate) fn for_each_neighbor(
+    pub(crate) fn for_each_later_neighbor(
         &self,
         positions: &[[f64; D]],
         i: usize,
@@ -196,14 +222,16 @@ impl<const D: usize> CellList<D> {
         debug_assert!(radius_squared <= self.radius * self.radius);
         let x_i = &positions[i];
         self.for_each_candidate(self.particle_cell[i], |j| {
+            if j as usize <= i {
+                return;
+            }
             let dx = self.domain.displacement(x_i, &positions[j as usize]);
-            if j as usize != i && norm_squared(&dx) < radius_squared {
+            if norm_squared(&dx) < radius_squared {
                 visit(j);
             }
         });
     }
 
-    /// Particles binned into cell `cell`, ascending.
     #[inline]
     pub fn particles_in_cell(&self, cell: usize) -> &[u32] {
         &self.particles[self.cell_start[cell]..self.cell_start[cell + 1]]
@@ -238,20 +266,26 @@ impl<const D: usize> CellList<D> {
     }
 }
 
-/// Distinct cell coordinates adjacent to (and including) `c` on an axis of `n` cells: up to
-/// three, clipped at open ends, wrapped on periodic axes with the 1- and 2-cell cases deduplicated.
+/// Distinct cell coordinates within `reach` of `c` on an axis of `n` cells, in ascending
+/// offset: up to 2 reach + 1, clipped at open ends, wrapped on periodic axes; a periodic axis
+/// of at most 2 reach cells lists each of its cells once.
 #[inline]
-fn axis_stencil(c: usize, n: usize, periodic: bool) -> ([usize; 3], usize) {
+fn axis_stencil(c: usize, n: usize, periodic: bool, reach: usize) -> ([usize; STENCIL], usize) {
+    let mut cells = [0; STENCIL];
     if periodic {
-        match n {
-            1 => ([0, 0, 0], 1),
-            2 => ([0, 1, 0], 2),
-            _ => ([(c + n - 1) % n, c, (c + 1) % n], 3),
+        if n <= 2 * reach {
+            for (slot, coordinate) in cells.iter_mut().zip(0..n) {
+                *slot = coordinate;
+            }
+            return (cells, n);
         }
+        for (k, slot) in cells.iter_mut().take(2 * reach + 1).enumerate() {
+            *slot = (c + n - reach + k) % n;
+        }
+        (cells, 2 * reach + 1)
     } else {
-        let first = c.saturating_sub(1);
-        let last = (c + 1).min(n - 1);
-        let mut cells = [0; 3];
+        let first = c.saturating_sub(reach);
+        let last = (c + reach).min(n - 1);
         for (slot, coordinate) in cells.iter_mut().zip(first..=last) {
             *slot = coordinate;
         }
@@ -265,14 +299,24 @@ mod tests {
 
     #[test]
     fn stencil_lists_each_distinct_cell_once() {
-        assert_eq!(axis_stencil(0, 1, true), ([0, 0, 0], 1));
-        assert_eq!(axis_stencil(1, 2, true), ([0, 1, 0], 2));
-        assert_eq!(axis_stencil(0, 3, true), ([2, 0, 1], 3));
-        assert_eq!(axis_stencil(4, 5, true), ([3, 4, 0], 3));
-        assert_eq!(axis_stencil(0, 1, false), ([0, 0, 0], 1));
-        assert_eq!(axis_stencil(0, 4, false), ([0, 1, 0], 2));
-        assert_eq!(axis_stencil(3, 4, false), ([2, 3, 0], 2));
-        assert_eq!(axis_stencil(2, 4, false), ([1, 2, 3], 3));
+        let first = |(cells, count): ([usize; STENCIL], usize)| cells[..count].to_vec();
+        assert_eq!(first(axis_stencil(0, 1, true, 1)), [0]);
+        assert_eq!(first(axis_stencil(1, 2, true, 1)), [0, 1]);
+        assert_eq!(first(axis_stencil(0, 3, true, 1)), [2, 0, 1]);
+        assert_eq!(first(axis_stencil(4, 5, true, 1)), [3, 4, 0]);
+        assert_eq!(first(axis_stencil(0, 1, false, 1)), [0]);
+        assert_eq!(first(axis_stencil(0, 4, false, 1)), [0, 1]);
+        assert_eq!(first(axis_stencil(3, 4, false, 1)), [2, 3]);
+        assert_eq!(first(axis_stencil(2, 4, false, 1)), [1, 2, 3]);
+        // Reach 2: five cells, or every cell once on a periodic axis of at most four.
+        assert_eq!(first(axis_stencil(0, 7, true, 2)), [5, 6, 0, 1, 2]);
+        assert_eq!(first(axis_stencil(6, 7, true, 2)), [4, 5, 6, 0, 1]);
+        assert_eq!(first(axis_stencil(2, 5, true, 2)), [0, 1, 2, 3, 4]);
+        assert_eq!(first(axis_stencil(3, 4, true, 2)), [0, 1, 2, 3]);
+        assert_eq!(first(axis_stencil(1, 3, true, 2)), [0, 1, 2]);
+        assert_eq!(first(axis_stencil(1, 6, false, 2)), [0, 1, 2, 3]);
+        assert_eq!(first(axis_stencil(5, 6, false, 2)), [3, 4, 5]);
+        assert_eq!(first(axis_stencil(0, 1, false, 2)), [0]);
     }
 
     #[test]
@@ -282,6 +326,9 @@ mod tests {
         // 1/0.1 = 10 would give cells of exactly 0.1; the margin makes it 9.
         assert_eq!(cells.cells_per_axis(), &[9, 29, 3]);
         assert!(cells.cell_widths().iter().all(|&w| w >= 0.1));
+        let halves = CellList::with_reach(domain, 0.1, 2).unwrap();
+        assert_eq!(halves.cells_per_axis(), &[19, 59, 6]);
+        assert!(halves.cell_widths().iter().all(|&w| w >= 0.05));
     }
 
     #[test]

@@ -4,7 +4,10 @@
 //! non-zero terms for |x_i − x_j| < support·h. Binning the particles into cells at least one
 //! cut-off wide ([`CellList`]) restricts the candidates of each particle to its own and the
 //! adjacent cells, which makes the search O(n) instead of the O(n²) all-pairs loop the seed warns
-//! about after eq. 2.6.
+//! about after eq. 2.6. [`NeighborList`] bins into cells half as wide and scans two cells on
+//! each side ([`CellList::with_reach`]), which leaves 6.25 r² of candidates in 2D instead of
+//! 9 r² (a Taylor–Green 100² build on one thread: 11.0 → 10.1 ms, measured with a temporary
+//! timing example).
 //!
 //! [`NeighborList`] stores the result in compressed sparse row (CSR) form, built in parallel and
 //! identical for every thread count, and supports Verlet-skin reuse: it is built with radius
@@ -14,7 +17,7 @@
 
 mod cell_list;
 
-pub use cell_list::{CellList, MAX_CELLS};
+pub use cell_list::{CellList, MAX_CELLS, MAX_REACH};
 
 use rayon::prelude::*;
 use std::fmt;
@@ -44,6 +47,8 @@ pub enum NeighborError {
     },
     /// Particle indices are stored as `u32`.
     TooManyParticles { count: usize },
+    /// Entry indices (the mirror of each entry, [`NeighborList::mirror`]) are stored as `u32`.
+    TooManyEntries { count: usize },
 }
 
 impl fmt::Display for NeighborError {
@@ -75,6 +80,12 @@ impl fmt::Display for NeighborError {
             NeighborError::TooManyParticles { count } => write!(
                 f,
                 "{count} particles exceed the neighbour list's limit of {}",
+                u32::MAX
+            ),
+            NeighborError::TooManyEntries { count } => write!(
+                f,
+                "{count} neighbour entries exceed the neighbour list's limit of {}; reduce the \
+                 particle count or the smoothing length",
                 u32::MAX
             ),
         }
@@ -223,9 +234,15 @@ pub struct NeighborList<const D: usize> {
     skin: f64,
     offsets: Vec<usize>,
     neighbors: Vec<u32>,
-    /// The rows of each block of [`PARTICLES_PER_TASK`] particles, written by one task of a
-    /// build and then concatenated into `neighbors` (kept between builds).
+    /// For each entry (i, j), the entry (j, i) of row j.
+    mirror: Vec<u32>,
+    /// The entries j > i of the rows of each block of [`PARTICLES_PER_TASK`] particles,
+    /// written by one task of a build (kept between builds).
     block_rows: Vec<Vec<u32>>,
+    /// Per row, the number of entries j > i, then the next free slot below the diagonal
+    /// (while a build scatters the entries j < i).
+    upper_lengths: Vec<usize>,
+    cursor: Vec<usize>,
     reference_positions: Vec<[f64; D]>,
     builds: u64,
 }
@@ -241,12 +258,15 @@ impl<const D: usize> NeighborList<D> {
             return Err(NeighborError::InvalidSkin { skin });
         }
         Ok(Self {
-            cells: CellList::new(domain, cutoff + skin)?,
+            cells: CellList::with_reach(domain, cutoff + skin, MAX_REACH)?,
             cutoff,
             skin,
             offsets: vec![0],
             neighbors: Vec::new(),
+            mirror: Vec::new(),
             block_rows: Vec::new(),
+            upper_lengths: Vec::new(),
+            cursor: Vec::new(),
             reference_positions: Vec::new(),
             builds: 0,
         })
@@ -265,34 +285,42 @@ impl<const D: usize> NeighborList<D> {
 
     /// Rebuilds the list for `positions` into the existing buffers (O(n + cells)).
     ///
-    /// One parallel pass over blocks of `PARTICLES_PER_TASK` particles: each task writes the
-    /// sorted rows of its block into the block's own buffer and their lengths into `offsets`;
-    /// a prefix sum turns the lengths into row starts and the buffers are concatenated in
-    /// block order. (The candidate scan, the cost of a build, is done once per particle; a
-    /// count pass before a fill pass did it twice.) Every row depends only on the positions,
-    /// so the result is bit-for-bit the same for any number of threads.
+    /// One parallel pass over blocks of `PARTICLES_PER_TASK` particles finds each pair once:
+    /// each task writes, for the particles i of its block, the sorted neighbours j > i into
+    /// the block's own buffer (the distance is formed for the candidates j > i only, half of
+    /// them: the candidate scan is the cost of a build). A serial pass then counts the entries
+    /// j < i of every row, and one more scatters the rows: row i's entries j > i into its
+    /// upper part, and i into the lower part of each row j, which comes out ascending because
+    /// the rows i are taken in ascending order; the same pass records the mirror of every
+    /// entry. Every row depends only on the positions, so the result is bit-for-bit the same
+    /// for any number of threads, and equal to the rows of every candidate's distance test
+    /// (the minimum image negates exactly, so r_ij = r_ji bit for bit). The serial passes
+    /// cost about 2 ms of a 10⁴-particle, 4.4·10⁵-entry build, which limits the gain on two
+    /// threads: `benches/sph_taylor_green.rs` (case `neighbor_build`, Taylor–Green 100²)
+    /// measures 7.0 ms per build on one thread and 4.5 ms on two, against 10.1 and 5.3 ms
+    /// for the build that tested every candidate (a temporary timing example).
     ///
-    /// On error the previous list is left unchanged.
+    /// On error the previous rows are left unchanged (the cells are rebinned).
     pub fn update(&mut self, positions: &[[f64; D]]) -> Result<(), NeighborError> {
         self.cells.bin(positions)?;
         let radius_squared = self.search_radius() * self.search_radius();
         let cells = &self.cells;
         let n = positions.len();
-        self.offsets.clear();
-        self.offsets.resize(n + 1, 0);
         let blocks = n.div_ceil(PARTICLES_PER_TASK);
         if self.block_rows.len() < blocks {
             self.block_rows.resize_with(blocks, Vec::new);
         }
+        self.upper_lengths.clear();
+        self.upper_lengths.resize(n, 0);
         self.block_rows[..blocks]
             .par_iter_mut()
-            .zip(self.offsets[1..].par_chunks_mut(PARTICLES_PER_TASK))
+            .zip(self.upper_lengths.par_chunks_mut(PARTICLES_PER_TASK))
             .enumerate()
             .for_each(|(block, (rows, lengths))| {
                 rows.clear();
                 for (k, length) in lengths.iter_mut().enumerate() {
                     let start = rows.len();
-                    cells.for_each_neighbor(
+                    cells.for_each_later_neighbor(
                         positions,
                         block * PARTICLES_PER_TASK + k,
                         radius_squared,
@@ -302,12 +330,48 @@ impl<const D: usize> NeighborList<D> {
                     *length = rows.len() - start;
                 }
             });
+        // Row i holds its entries j < i (the i of the rows i < j listing j), then its own
+        // j > i: the lengths of the first are counted from the second.
+        self.cursor.clear();
+        self.cursor.resize(n, 0);
+        for rows in &self.block_rows[..blocks] {
+            for &j in rows {
+                self.cursor[j as usize] += 1;
+            }
+        }
+        let total = 2 * self.upper_lengths.iter().sum::<usize>();
+        if total > u32::MAX as usize {
+            return Err(NeighborError::TooManyEntries { count: total });
+        }
+        self.offsets.clear();
+        self.offsets.push(0);
         for i in 0..n {
-            self.offsets[i + 1] += self.offsets[i];
+            let end = self.offsets[i] + self.cursor[i] + self.upper_lengths[i];
+            self.offsets.push(end);
         }
         self.neighbors.clear();
-        for rows in &self.block_rows[..blocks] {
-            self.neighbors.extend_from_slice(rows);
+        self.neighbors.resize(total, 0);
+        self.mirror.clear();
+        self.mirror.resize(total, 0);
+        self.cursor.copy_from_slice(&self.offsets[..n]);
+        // Rows i in ascending order: each entry j > i goes to the upper part of row i and
+        // gives row j its next entry below the diagonal, which therefore comes out ascending.
+        for (block, rows) in self.block_rows[..blocks].iter().enumerate() {
+            let first = block * PARTICLES_PER_TASK;
+            let mut read = 0;
+            for i in first..(first + PARTICLES_PER_TASK).min(n) {
+                let length = self.upper_lengths[i];
+                let upper = self.offsets[i + 1] - length;
+                for (e, &j) in (upper..).zip(&rows[read..read + length]) {
+                    let lower = self.cursor[j as usize];
+                    self.cursor[j as usize] += 1;
+                    self.neighbors[e] = j;
+                    self.neighbors[lower] = i as u32;
+                    self.mirror[e] = lower as u32;
+                    self.mirror[lower] = e as u32;
+                }
+                read += length;
+            }
         }
 
         self.reference_positions.clear();
@@ -363,6 +427,12 @@ impl<const D: usize> NeighborList<D> {
     /// All rows concatenated.
     pub fn neighbors(&self) -> &[u32] {
         &self.neighbors
+    }
+
+    /// For each entry e = (i, j) of [`neighbors`](Self::neighbors), the index of the entry
+    /// (j, i) in row j (the list is symmetric: both are formed from one distance).
+    pub fn mirror(&self) -> &[u32] {
+        &self.mirror
     }
 
     /// Number of particles of the last build.
@@ -526,6 +596,23 @@ mod tests {
     ) -> Result<(), TestCaseError> {
         let list = NeighborList::build(positions, domain, cutoff).unwrap();
         prop_assert_eq!(rows(&list), all_pairs(positions, &domain, cutoff));
+        // Every entry (i, j) knows its mirror (j, i), and mirroring twice is the identity.
+        let (offsets, neighbors, mirror) = (list.offsets(), list.neighbors(), list.mirror());
+        prop_assert_eq!(mirror.len(), neighbors.len());
+        for i in 0..list.len() {
+            for e in offsets[i]..offsets[i + 1] {
+                let j = neighbors[e] as usize;
+                let m = mirror[e] as usize;
+                prop_assert!(
+                    (offsets[j]..offsets[j + 1]).contains(&m),
+                    "entry {} of row {}",
+                    e,
+                    i
+                );
+                prop_assert_eq!(neighbors[m] as usize, i);
+                prop_assert_eq!(mirror[m] as usize, e);
+            }
+        }
         Ok(())
     }
 
@@ -623,12 +710,13 @@ mod tests {
         }
     }
 
-    /// Periodic axes with 1 and 2 cells: the stencil's left and right neighbour cells coincide,
-    /// and each neighbour must still be listed once.
+    /// Periodic axes with fewer cells than the stencil's five (the list's cells are at least
+    /// half the search radius wide, `CellList::with_reach`): the stencil would wrap onto a
+    /// cell twice, and each neighbour must still be listed once.
     #[test]
     fn few_periodic_cells_do_not_double_count() {
-        // L = 1, cut-off 0.45: 2 cells on each axis. L = 1, cut-off 0.5: 1 cell (L/c = 2 but
-        // the safety margin makes it 1).
+        // L = 1, cut-off 0.45: 4 cells on each axis. L = 1, cut-off 0.5: 3 cells (2L/c = 4 but
+        // the safety margin makes it 3).
         for cutoff in [0.45, 0.5, 0.3] {
             let domain = Domain::new([0.0; 2], [1.0; 2], [true; 2]).unwrap();
             let positions = random_positions(60, &domain, 11);
@@ -639,7 +727,7 @@ mod tests {
         // 0.05 and 0.95 are 0.1 apart through the boundary; 0.45 is 0.4 from 0.05 and 0.5 from
         // 0.95.
         let list = NeighborList::build(&[[0.05], [0.95], [0.45]], domain, 0.45).unwrap();
-        assert_eq!(list.cell_list().cells_per_axis(), &[2]);
+        assert_eq!(list.cell_list().cells_per_axis(), &[4]);
         assert_eq!(list.neighbors_of(0), &[1, 2]);
         assert_eq!(list.neighbors_of(1), &[0]);
         assert_eq!(list.neighbors_of(2), &[0]);

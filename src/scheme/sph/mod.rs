@@ -696,13 +696,9 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
             rhs::fill_rates_cached(&view, x, &self.properties, &scales, &mut rates);
             self.pair_scales = scales;
         } else {
-            let generation = self.total_builds();
             let mut symmetric = std::mem::take(&mut self.symmetric);
             let view = self.view(&self.neighbors);
-            if self.symmetric_enabled
-                && symmetric::SymmetricPairs::applies(&view)
-                && symmetric.refresh(&self.neighbors, generation)
-            {
+            if self.symmetric_enabled && symmetric::SymmetricPairs::applies(&view) {
                 rhs::fill_rates_symmetric(&view, x, &self.properties, &mut symmetric, &mut rates);
             } else {
                 rhs::fill_rates(&view, x, &self.properties, &mut rates);

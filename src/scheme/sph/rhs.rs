@@ -890,8 +890,7 @@ pub fn fill_rates<const D: usize>(
 }
 
 /// Pass 2 by [`SymmetricPairs`](super::symmetric::SymmetricPairs), each pair evaluated once
-/// (for a configuration it [`applies`](super::symmetric::SymmetricPairs::applies) to, with
-/// its mirrors current).
+/// (for a configuration it [`applies`](super::symmetric::SymmetricPairs::applies) to).
 pub fn fill_rates_symmetric<const D: usize>(
     view: &View<D>,
     x: &[f64],

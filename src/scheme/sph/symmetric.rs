@@ -12,46 +12,53 @@
 //! the δ-SPH term (`density_diffusion.rs`, which carries V_j = m/ρ_j for i and V_i for j) is
 //! evaluated twice, from the same pair.
 //!
-//! Two passes over the rows, both in parallel and with one writer per entry, so the result is
-//! the same on any number of threads:
-//! 1. For each row i, the entries j > i (a suffix of the sorted row): the pair's terms for i
-//!    and for j into the entry's slot (zero beyond the support). Each task writes the slots
-//!    of its own rows only.
-//! 2. For each row i, in row order: the sum of the terms for i, read from the entry's own
-//!    slot for j > i and from the slot of the mirror entry (j, i) of row j for j < i.
+//! Two passes over the rows, with one writer per slot and per rate and every sum in a fixed
+//! order, so the result is the same on any number of threads:
+//! 1. For row i, the entries j > i (a suffix of the sorted row): the pair's terms for j into
+//!    the entry's slot (zero beyond the support), and the sum of row i's own terms of these
+//!    pairs, in row order.
+//! 2. For row i: the terms for i of its entries j < i, read in row order at the slot of the
+//!    mirror entry (j, i) of row j, then the own sum of pass 1.
+//!
+//! Pass 2 of row i reads pass 1 of rows j < i only, so one sweep in row order runs pass 2 of
+//! each row right after its pass 1, while the mirror slots it reads are still in cache (on a
+//! lattice-ordered 100² set they were written at most a few hundred rows earlier; the slots
+//! of all rows, 10 MB, do not fit in the cache). In parallel the rows are cut into one
+//! contiguous block per thread, each swept in order; a row with a neighbour j < i in an
+//! earlier block gets its pass 2 after all blocks are done. The cut changes which thread
+//! adds a sum and when, not what is added in which order.
 //!
 //! Pass 1 does half the pair work of the gather form (`rhs::View::rates_uniform_h`), which
-//! forms every pair twice, once from each side. The sums are taken in the same row order, but
-//! the pressure and viscous accelerations of a pair are added as one vector instead of one
-//! after the other, so the two forms agree to round-off, not bit for bit.
+//! forms every pair twice, once from each side. The sums are not taken in the gather form's
+//! order (the terms j > i are summed apart from those j < i, and the pressure and viscous
+//! accelerations of a pair are added as one vector), so the two forms agree to round-off,
+//! not bit for bit.
+//!
 //! Measured with `benches/sph_taylor_green.rs` (Taylor–Green 100², leapfrog without shifting,
-//! idle box, second of two runs): 5.25 → 4.70 ms per step on 2 threads, 9.14 → 8.90 ms on
-//! one (list builds included; the pass-2 reads through the mirrors and the zero slots of the
-//! Verlet skin take back much of what pass 1 saves). The 3D box of the bench (92 interacting
-//! pairs among 250 list entries per particle): 143 → 130 ms on one thread, 72.4 → 71.8 ms on
-//! two.
+//! list builds included; its `leapfrog_gather` case runs the gather pass in the same run), on
+//! an idle box: 4.04 against 5.30 ms per step on 2 threads, 7.18 against 8.77 on one. With
+//! the two passes apart (pass 2 reading the slots back from memory) it was 4.70 against 5.25
+//! and 8.90 against 9.14. The 3D box of the bench (92 interacting pairs among 250 list
+//! entries per particle): 121 against 143 ms on one thread, 70.6 against 72.3 on two (a
+//! neighbour reach spans three lattice planes, 3072 rows, so on two threads a fifth of the
+//! rows are deferred, and the slots of three planes, 25 MB, do not fit in the cache).
 
 use super::artificial_viscosity::ArtificialViscosity;
 use super::density_diffusion::diffusion_rate;
 use super::gravity::add_gravity;
 use super::momentum::add_pressure_force;
 use super::pair::Pair;
-use super::rhs::{
-    split_rows_of, PairChunk, Properties, Rates, View, PARALLEL_MIN_PARTICLES, PARTICLES_PER_TASK,
-};
+use super::rhs::{PairChunk, Properties, Rates, View, PARALLEL_MIN_PARTICLES};
 use super::viscosity::{add_viscous_force, morris_factor};
 use crate::kernel::Kernel;
-use crate::neighbors::NeighborList;
 use rayon::prelude::*;
 
-/// The terms of one pair (i, j), j > i, as row i and row j receive them.
+/// The terms of one pair (i, j), j > i, as row j receives them (row i sums its own in pass 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairTerms<const D: usize> {
     /// The pair's dv_i/dt; dv_j/dt is its negative.
     pub acceleration: [f64; D],
-    /// The pair's dρ_i/dt (continuity and diffusion).
-    pub density_i: f64,
-    /// The pair's dρ_j/dt.
+    /// The pair's dρ_j/dt (continuity and diffusion).
     pub density_j: f64,
 }
 
@@ -59,7 +66,6 @@ impl<const D: usize> PairTerms<D> {
     /// The terms of a pair beyond the support.
     const ZERO: Self = Self {
         acceleration: [0.0; D],
-        density_i: 0.0,
         density_j: 0.0,
     };
 }
@@ -70,18 +76,12 @@ impl<const D: usize> Default for PairTerms<D> {
     }
 }
 
-/// The mirror index of every neighbour-list entry and the per-entry terms of pass 1, kept
-/// between evaluations (the mirrors until the list is rebuilt).
+/// The per-entry terms of pass 1, kept between evaluations so that the buffer is allocated
+/// once.
 #[derive(Clone, Debug, Default)]
 pub struct SymmetricPairs<const D: usize> {
-    /// For entry e = (i, j) with j < i, the entry (j, i) of row j (pass 2 reads the terms
-    /// there; the entries j > i hold their own terms and no mirror).
-    mirror: Vec<u32>,
-    /// Per row, the next unassigned entry below the diagonal (while the mirrors are formed).
-    cursor: Vec<usize>,
-    /// The list generation (`SphScheme::total_builds`) the mirrors are for.
-    generation: Option<u64>,
-    /// Per entry (i, j) with j > i, the pair's terms (pass 1); the entries j < i are unused.
+    /// Per entry (i, j) with j > i, the pair's terms for row j (pass 1); the entries j < i
+    /// are unused. Row j reads them through [`crate::neighbors::NeighborList::mirror`].
     terms: Vec<PairTerms<D>>,
 }
 
@@ -89,48 +89,11 @@ impl<const D: usize> SymmetricPairs<D> {
     /// Whether the configuration of `view` has only (anti)symmetric pair terms (module
     /// documentation).
     pub fn applies(view: &View<D>) -> bool {
-        view.uniform_h()
-            && !view.layout.energy
-            && view.config.transport_shifting().is_none()
-            && view.neighbors.neighbors().len() < u32::MAX as usize
-    }
-
-    /// Forms the mirrors of `list` unless they are those of `generation` already, in one
-    /// O(entries) sweep: rows are sorted, so the entries (j, i) with i < j of row j are met in
-    /// ascending i while the rows i are swept in ascending order, and each takes the next slot
-    /// of row j. Returns false (the mirrors are then unusable) if the list is not symmetric,
-    /// which a list built from one distance per pair always is.
-    pub fn refresh(&mut self, list: &NeighborList<D>, generation: u64) -> bool {
-        if self.generation == Some(generation) {
-            return true;
-        }
-        self.generation = None;
-        let offsets = list.offsets();
-        let neighbors = list.neighbors();
-        self.mirror.clear();
-        self.mirror.resize(neighbors.len(), 0);
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&offsets[..list.len()]);
-        for i in 0..list.len() {
-            for e in offsets[i]..offsets[i + 1] {
-                let j = neighbors[e] as usize;
-                if j <= i {
-                    continue;
-                }
-                let m = self.cursor[j];
-                if m >= offsets[j + 1] || neighbors[m] as usize != i {
-                    return false;
-                }
-                self.mirror[m] = e as u32;
-                self.cursor[j] += 1;
-            }
-        }
-        self.generation = Some(generation);
-        true
+        view.uniform_h() && !view.layout.energy && view.config.transport_shifting().is_none()
     }
 
     /// The rates of the moving particles at x (`rates.len() == view.moving`) by the two passes
-    /// of the module documentation; the mirrors must be current ([`refresh`](Self::refresh)).
+    /// of the module documentation, in one sweep per block of rows.
     pub fn fill_rates<K: Kernel>(
         &mut self,
         kernel: &K,
@@ -145,72 +108,167 @@ impl<const D: usize> SymmetricPairs<D> {
         if self.terms.len() < entries {
             self.terms.resize(entries, PairTerms::ZERO);
         }
-        let grain = if moving >= PARALLEL_MIN_PARTICLES {
-            PARTICLES_PER_TASK
+        let threads = rayon::current_num_threads();
+        let blocks = if moving >= PARALLEL_MIN_PARTICLES && threads > 1 {
+            BLOCKS_PER_THREAD * threads
         } else {
-            usize::MAX
+            1
         };
-        split_rows_of(
+        let block_rows = moving.div_ceil(blocks).max(1);
+        let terms = &mut self.terms[..offsets[moving]];
+        let mirror = view.neighbors.mirror();
+        // The blocks in parallel, each sweeping its rows in order: pass 1, and pass 2 where
+        // every neighbour j < i is in the block (and therefore done).
+        split_blocks(
             0,
             offsets,
+            block_rows,
             &mut rates[..moving],
-            &mut self.terms[..offsets[moving]],
-            grain,
-            &|i, _, row_terms, chunk: &mut PairChunk<D>| {
-                upper_terms(kernel, view, x, props, i, row_terms, chunk);
+            terms,
+            &|first, block_rates, block_terms| {
+                let base = offsets[first];
+                let mut chunk = PairChunk::<D>::default();
+                for (k, out) in block_rates.iter_mut().enumerate() {
+                    let i = first + k;
+                    let (done, rest) = block_terms.split_at_mut(offsets[i] - base);
+                    let row_terms = &mut rest[..offsets[i + 1] - offsets[i]];
+                    let row = view.neighbors.neighbors_of(i);
+                    let lower = row.partition_point(|&j| (j as usize) < i);
+                    *out = upper_terms(kernel, view, x, props, i, lower, row_terms, &mut chunk);
+                    if row.first().is_none_or(|&j| j as usize >= first) {
+                        finish_row(view, offsets, mirror, done, base, i, lower, out);
+                    }
+                }
             },
         );
-        let (terms, mirror) = (&self.terms, &self.mirror);
-        let sum_row = |i: usize| -> Rates<D> {
-            let row = view.neighbors.neighbors_of(i);
-            let (start, end) = (offsets[i], offsets[i + 1]);
-            let split = start + row.partition_point(|&j| (j as usize) < i);
-            let mut out = Rates::<D>::default();
-            for &m in &mirror[start..split] {
-                let t = &terms[m as usize];
-                for (a, t) in out.acceleration.iter_mut().zip(&t.acceleration) {
-                    *a -= t;
+        // Pass 2 of the rows with a neighbour j < i in an earlier block.
+        let terms = &self.terms[..offsets[moving]];
+        let finish_deferred = |(b, block_rates): (usize, &mut [Rates<D>])| {
+            let first = b * block_rows;
+            for (k, out) in block_rates.iter_mut().enumerate() {
+                let i = first + k;
+                let row = view.neighbors.neighbors_of(i);
+                if row.first().is_some_and(|&j| (j as usize) < first) {
+                    let lower = row.partition_point(|&j| (j as usize) < i);
+                    finish_row(view, offsets, mirror, terms, 0, i, lower, out);
                 }
-                out.density += t.density_j;
             }
-            for t in &terms[split..end] {
-                for (a, t) in out.acceleration.iter_mut().zip(&t.acceleration) {
-                    *a += t;
-                }
-                out.density += t.density_i;
-            }
-            if let Some(g) = &view.config.gravity {
-                add_gravity(&mut out.acceleration, g);
-            }
-            out
         };
-        if moving >= PARALLEL_MIN_PARTICLES {
+        if blocks > 1 {
             rates[..moving]
-                .par_iter_mut()
-                .with_min_len(PARTICLES_PER_TASK)
+                .par_chunks_mut(block_rows)
                 .enumerate()
-                .for_each(|(i, r)| *r = sum_row(i));
+                .for_each(finish_deferred);
         } else {
-            for (i, r) in rates[..moving].iter_mut().enumerate() {
-                *r = sum_row(i);
-            }
+            rates[..moving]
+                .chunks_mut(block_rows)
+                .enumerate()
+                .for_each(finish_deferred);
         }
     }
 }
 
-/// Pass 1 for row i: the terms of its entries j > i into `row_terms` (the row's slots; zero
-/// beyond the support; the slots j < i are not written).
+/// Blocks per rayon thread of the sweep: more would balance the threads better on a shared
+/// machine, but each block defers the pass 2 of its rows within a neighbour reach of its
+/// first row (three lattice rows, 300 rows of the 100² Taylor–Green set; the last block also
+/// those that reach the first rows through a periodic boundary), whose mirror slots are then
+/// read from memory. Measured with 1, 2 and 4 blocks per thread: the same step time within
+/// the noise.
+const BLOCKS_PER_THREAD: usize = 1;
+
+/// Calls `visit(first, rates, terms)` for each run of `block_rows` rows from `first` on, in
+/// parallel, with the run's rates and its rows' slots of `terms` (`offsets` from row `first`).
+fn split_blocks<const D: usize, F>(
+    first: usize,
+    offsets: &[usize],
+    block_rows: usize,
+    rates: &mut [Rates<D>],
+    terms: &mut [PairTerms<D>],
+    visit: &F,
+) where
+    F: Fn(usize, &mut [Rates<D>], &mut [PairTerms<D>]) + Sync,
+{
+    let count = rates.len();
+    if count <= block_rows {
+        visit(first, rates, terms);
+        return;
+    }
+    let middle = count.div_ceil(block_rows).div_ceil(2) * block_rows;
+    let (left, right) = rates.split_at_mut(middle);
+    let (left_terms, right_terms) = terms.split_at_mut(offsets[middle] - offsets[0]);
+    rayon::join(
+        || {
+            split_blocks(
+                first,
+                &offsets[..=middle],
+                block_rows,
+                left,
+                left_terms,
+                visit,
+            )
+        },
+        || {
+            split_blocks(
+                first + middle,
+                &offsets[middle..],
+                block_rows,
+                right,
+                right_terms,
+                visit,
+            )
+        },
+    );
+}
+
+/// Pass 2 for row i: the terms for i of its first `lower_entries` entries (those j < i), read
+/// at the mirror entries in `terms` (which starts at entry `base`), then the row's own sum
+/// `out` from pass 1, then gravity.
+#[allow(clippy::too_many_arguments)]
+fn finish_row<const D: usize>(
+    view: &View<D>,
+    offsets: &[usize],
+    mirror: &[u32],
+    terms: &[PairTerms<D>],
+    base: usize,
+    i: usize,
+    lower_entries: usize,
+    out: &mut Rates<D>,
+) {
+    let start = offsets[i];
+    let mut lower = Rates::<D>::default();
+    for &m in &mirror[start..start + lower_entries] {
+        let t = &terms[m as usize - base];
+        for (a, t) in lower.acceleration.iter_mut().zip(&t.acceleration) {
+            *a -= t;
+        }
+        lower.density += t.density_j;
+    }
+    for (a, upper) in lower.acceleration.iter_mut().zip(&out.acceleration) {
+        *a += upper;
+    }
+    lower.density += out.density;
+    if let Some(g) = &view.config.gravity {
+        add_gravity(&mut lower.acceleration, g);
+    }
+    *out = lower;
+}
+
+/// Pass 1 for row i: the terms for row j of its entries j > i (those from `split` on) into
+/// `row_terms` (the row's slots; zero beyond the support; the slots j < i are not written);
+/// returns the sum of row i's own terms of those pairs, in row order.
+#[allow(clippy::too_many_arguments)]
 fn upper_terms<const D: usize, K: Kernel>(
     kernel: &K,
     view: &View<D>,
     x: &[f64],
     props: &[Properties],
     i: usize,
+    split: usize,
     row_terms: &mut [PairTerms<D>],
     chunk: &mut PairChunk<D>,
-) {
+) -> Rates<D> {
+    let mut own = Rates::<D>::default();
     let row = view.neighbors.neighbors_of(i);
-    let split = row.partition_point(|&j| (j as usize) < i);
     // The next entry whose terms are not written yet (skin entries are zeroed as they are
     // passed, instead of clearing the row first).
     let mut unwritten = split;
@@ -271,12 +329,16 @@ fn upper_terms<const D: usize, K: Kernel>(
                     );
                 }
             }
+            for (a, t) in own.acceleration.iter_mut().zip(&acceleration) {
+                *a += t;
+            }
+            own.density += density_i;
             row_terms[e] = PairTerms {
                 acceleration,
-                density_i,
                 density_j,
             };
         }
     }
     row_terms[unwritten..].fill(PairTerms::ZERO);
+    own
 }

@@ -8,8 +8,8 @@ use super::{norm_squared, Domain, NeighborError};
 pub const MAX_CELLS: usize = 1 << 21;
 
 /// Cells are made at least (1 + 10⁻⁶)·radius / reach wide. Two particles closer than the
-/// radius are then at most `reach` cells apart even after rounding in the cell-coordinate arithmetic, which is
-/// O(10⁻¹⁰) cell widths for the largest grids.
+/// radius are then at most `reach` cells apart even after rounding in the cell-coordinate
+/// arithmetic, which is O(10⁻¹⁰) cell widths for the largest grids.
 const WIDTH_MARGIN: f64 = 1.0 + 1e-6;
 
 /// The largest stencil reach [`CellList::with_reach`] takes.
@@ -232,6 +232,7 @@ impl<const D: usize> CellList<D> {
         });
     }
 
+    /// Particles binned into cell `cell`, ascending.
     #[inline]
     pub fn particles_in_cell(&self, cell: usize) -> &[u32] {
         &self.particles[self.cell_start[cell]..self.cell_start[cell + 1]]

@@ -93,7 +93,7 @@ pub const PARALLEL_MIN_PARTICLES: usize = 4096;
 
 /// Particles per sequential rayon task of a parallel pass: enough pair work (some 10⁴ pairs in
 /// 2D) to amortise the scheduling, few enough to balance two threads on 4096 particles.
-pub(super) const PARTICLES_PER_TASK: usize = 256;
+const PARTICLES_PER_TASK: usize = 256;
 
 /// Where each field lives in the flat state: positions (n·D, particle-major), velocities
 /// (n·D), then densities (n, continuity only), then specific internal energies (n, ideal gas
@@ -826,7 +826,7 @@ pub fn fill_shifts<const D: usize>(
 /// particles, so that each task owns disjoint slices; each such run of particles shares one
 /// `S::default()` scratch. Every call depends only on its particle, so the result is the same
 /// for any number of threads.
-pub(super) fn split_rows_of<T: Send, R: Send, S, F: Fn(usize, &mut T, &mut [R], &mut S) + Sync>(
+fn split_rows_of<T: Send, R: Send, S, F: Fn(usize, &mut T, &mut [R], &mut S) + Sync>(
     first: usize,
     offsets: &[usize],
     items: &mut [T],

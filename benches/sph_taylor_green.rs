@@ -14,16 +14,17 @@
 //!
 //! Without shifting the rates pass forms each pair once (`src/scheme/sph/symmetric.rs`); the
 //! `leapfrog_gather` case turns that off (`SphScheme::set_symmetric_pairs`), so the ratio of
-//! the two leapfrog lines is its speed-up, measured in one run. Measured on an idle box
-//! (load 0–1, two runs), 2 threads: leapfrog 4.04–4.14 ms/step wall (2.48e6–2.42e6
-//! particle-steps/s, 8.3–8.1× PySPH's 3e5), gather 5.15–5.30 ms (1.94e6–1.89e6); one thread
-//! 7.04–7.18 against 8.77–10.0 ms. 3D box, one thread: 121–124 against 143–145 ms per step;
-//! 2 threads: 70.6–71.3 against 72.3–74.0 ms. The shifted cases keep the gather pass (their
-//! terms are not pair-symmetric): modified_euler_reuse with shifting 8.41–8.58 ms/step on 2
-//! threads (1.19e6–1.17e6, 3.9×), RK4 29.8–31.4 ms. (Session 8, before the fused sweep of
-//! `symmetric.rs` and the half-scan list build: leapfrog 4.70–4.81 ms, 7.1–6.9×.) The
-//! neighbour list alone (`neighbor_build`, below): 7.0 ms per build on one thread, 4.5 ms
-//! on two (its transposition is serial), rebuilt every ~8 leapfrog steps.
+//! the two leapfrog lines is its speed-up, measured in one run. Measured in session 10 (two
+//! runs, the box otherwise idle but for one paused process), 2 threads: leapfrog 3.91–3.96
+//! ms/step wall (2.56e6–2.53e6 particle-steps/s, 8.5–8.4× PySPH's 3e5), gather 5.12–5.22 ms
+//! (1.95e6–1.92e6); one thread 7.04–7.12 against 9.01–9.30 ms. 3D box, one thread: 116–121
+//! against 143 ms per step; 2 threads: 69.4–73.8 against 73.0–73.5 ms. The shifted cases keep
+//! the gather pass (their terms are not pair-symmetric): modified_euler_reuse with shifting
+//! 8.30 ms/step on 2 threads (1.20e6, 4.0×), RK4 30.3 ms (one run). (Session 9, before the
+//! parallel scatter of the list build: leapfrog 4.04–4.14 ms, 8.3–8.1×; session 8, before the
+//! fused sweep of `symmetric.rs` and the half-scan build: 4.70–4.81 ms, 7.1–6.9×.) The
+//! neighbour list alone (`neighbor_build`, below): 6.8 ms per build on one thread, 3.8–4.0 ms
+//! on two, rebuilt every ~8 leapfrog steps.
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the

@@ -21,7 +21,9 @@
 //! the throughput table quotes).
 //!
 //! `cargo bench --bench sph_taylor_green_accuracy -- [resolution (50)] [configurations]
-//! [cfl (0.5)]`, the configurations a comma list of the names above (default: all).
+//! [cfl (0.5)] [key=value,...]`, the configurations a comma list of the names above (default:
+//! all), the last argument scene overrides applied after the resolution and h = Δx (e.g.
+//! `scheme.kernel=wendland_c2,scheme.smoothing_length.fixed=0.013` at 100²).
 
 use std::path::Path;
 use std::time::Instant;
@@ -88,6 +90,10 @@ fn main() {
         )
         .to_string();
     let courant: f64 = args.get(2).map_or(0.5, |a| a.parse().expect("cfl"));
+    let overrides: Vec<String> = args
+        .get(3)
+        .map(|a| a.split(',').map(str::to_string).collect())
+        .unwrap_or_default();
     assert!(TAYLOR_GREEN.contains(SCENE_SHIFTING_LINE));
     assert!(TAYLOR_GREEN.contains(CONTINUITY_LINES));
     println!(
@@ -115,7 +121,10 @@ fn main() {
             format!("scheme.resolution={resolution}"),
             format!("scheme.smoothing_length.fixed={}", 1.0 / resolution as f64),
             format!("t_end={T_END}"),
-        ];
+        ]
+        .into_iter()
+        .chain(overrides.iter().cloned())
+        .collect::<Vec<_>>();
         let scene =
             Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), &text, &sets).unwrap();
         assert_eq!(

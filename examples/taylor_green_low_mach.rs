@@ -7,13 +7,16 @@
 //! by the local error test (`etf`) and by Newton failures (`newton`), the order at which
 //! most steps ran, Newton iterations, LU factorisations, the seconds spent in F (`rhs_s`), in
 //! Jacobian assemblies besides F (`jac_s`) and in diffsol itself (`slv_s`: mostly the sparse
-//! LU), and the smallest and largest step. The implicit methods
+//! LU), the smallest and largest step, and the restarts that enforced a BDF order cap. The
+//! implicit methods
 //! use the analytic Jacobian (`src/scheme/sph/jacobian.rs`, `ajac` counts them) on its
 //! truncated pattern (`src/scheme/sph/sparsity.rs`).
 //!
 //! ```text
 //! cargo run --release --example taylor_green_low_mach -- [resolution] [t_end] [Ma,Ma,...] [methods] [key=value,...|-] [rtol]
 //! ```
+//! A method `bdf<=2` is BDF with its order capped at 2 (`RunConfig::bdf_max_order`: the orders
+//! 3–5 of diffsol's BDF are not A-stable, `integrators/examples/weakly_damped_acoustics.rs`).
 //! The smoothing length is h = Δx = 1/resolution (the scene's h/Δx at any resolution);
 //! defaults: 50, 0.5, `0.1,0.03,0.01,0.003`, `rk4,modified_euler,bdf,esdirk34`, no further
 //! scene overrides (`-`; e.g. `scheme.volume_constraint=false`), rtol = atol = 1e-5. The table
@@ -60,7 +63,7 @@ fn main() {
     let tolerance: f64 = args.get(6).map_or(1e-5, |a| a.parse().expect("rtol"));
     println!("Taylor-Green SPH, {resolution}^2 particles, t_end = {t_end}, Re = 100");
     println!(
-        "{:>6} {:>13} {:>7} {:>8} {:>4} {:>4} {:>4} {:>6} {:>5} {:>6} {:>5} {:>8} {:>7} {:>7} {:>7} {:>9} {:>9} {:>10} {:>11} {:>10}",
+        "{:>6} {:>13} {:>7} {:>8} {:>4} {:>4} {:>4} {:>6} {:>5} {:>6} {:>5} {:>8} {:>7} {:>7} {:>7} {:>9} {:>9} {:>10} {:>11} {:>10} {:>8}",
         "Ma",
         "method",
         "steps",
@@ -80,7 +83,8 @@ fn main() {
         "dt_max",
         "limiter",
         "KE_rel_err",
-        "u_L2_rel"
+        "u_L2_rel",
+        "restarts"
     );
     for &ma in &machs {
         let p0 = 1.0 / (ma * ma);
@@ -100,7 +104,12 @@ fn main() {
         let vortex = TaylorGreenVortex::new(1.0, nu, 1.0, p0).unwrap();
         let exact = vortex.mean_kinetic_energy(t_end);
         for name in &methods {
-            let method = Method::from_name(name).expect("method name");
+            // `bdf<=k`: BDF with its order capped at k (`RunConfig::bdf_max_order`).
+            let (method_name, max_order) = match name.split_once("<=") {
+                Some((method, cap)) => (method, Some(cap.parse().expect("order cap"))),
+                None => (name.as_str(), None),
+            };
+            let method = Method::from_name(method_name).expect("method name");
             let control = if method.is_adaptive() {
                 StepControl::Adaptive {
                     rtol: tolerance,
@@ -113,6 +122,7 @@ fn main() {
             let (mut scheme, mut x) = scene.build().unwrap();
             let mut cfg = RunConfig::new(method, control, 0.0, t_end);
             cfg.max_steps = 2_000_000;
+            cfg.bdf_max_order = max_order;
             let start = Instant::now();
             let outcome = run(&mut *scheme, &mut x, &cfg, &mut ());
             let wall = start.elapsed().as_secs_f64();
@@ -134,7 +144,7 @@ fn main() {
                         .max_by_key(|&(_, &n)| n)
                         .map_or("-".to_string(), |(k, _)| k.to_string());
                     println!(
-                        "{ma:>6} {name:>13} {:>7} {:>8} {:>4} {:>4} {:>4} {:>6} {order:>5} {:>6} {:>5} {wall:>8.2} {:>7.2} {:>7.2} {:>7.2} {:>9.2e} {:>9.2e} {limiter:>10} {:>11.3e} {velocity_error:>10.3e}",
+                        "{ma:>6} {name:>13} {:>7} {:>8} {:>4} {:>4} {:>4} {:>6} {order:>5} {:>6} {:>5} {wall:>8.2} {:>7.2} {:>7.2} {:>7.2} {:>9.2e} {:>9.2e} {limiter:>10} {:>11.3e} {velocity_error:>10.3e} {:>8}",
                         stats.steps,
                         stats.rhs_evals,
                         stats.jacobian_assemblies,
@@ -148,7 +158,8 @@ fn main() {
                         stats.solver_wall_s,
                         stats.dt_min,
                         stats.dt_max,
-                        (ke - exact) / exact
+                        (ke - exact) / exact,
+                        stats.order_restarts
                     );
                 }
                 Err(e) => println!("{ma:>6} {name:>13} failed after {wall:.2} s: {e}"),

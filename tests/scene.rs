@@ -77,6 +77,31 @@ fn an_unknown_key_set_on_the_command_line_is_named_with_the_file() {
 }
 
 #[test]
+fn max_order_caps_bdf_and_reaches_the_run() {
+    let text = SOD.replace("cfl = 0.5", "rtol = 1e-6");
+    let bdf = ["integrator.method=bdf"];
+    let scene = load(&text, &[bdf[0], "integrator.max_order=2"]).unwrap();
+    assert_eq!(scene.bdf_max_order, Some(2));
+    assert_eq!(scene.run_config().bdf_max_order, Some(2));
+    assert_eq!(load(&text, &bdf).unwrap().run_config().bdf_max_order, None);
+    for (order, message) in [(0, "= 0 must be 1 to 5"), (6, "= 6 must be 1 to 5")] {
+        let set = format!("integrator.max_order={order}");
+        let error = load(&text, &[bdf[0], &set]).unwrap_err().to_string();
+        assert!(error.contains(message), "{error}");
+    }
+    let error = load(
+        &text,
+        &["integrator.method=esdirk34", "integrator.max_order=2"],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        error.contains("integrator.max_order applies to bdf only, not to esdirk34"),
+        "{error}"
+    );
+}
+
+#[test]
 fn set_overrides_resolution_and_method() {
     // A value of the wrong type reaches deserialisation and is refused there.
     let message = error(&["integrator.cfl=[]"]);
@@ -169,6 +194,10 @@ fn each_invalid_value_gets_a_message_naming_it() {
         (
             &["integrator.method=bdf"],
             "integrator.method = \"bdf\" needs rtol/atol",
+        ),
+        (
+            &["integrator.max_order=2"],
+            "integrator.max_order applies to bdf only, not to rk4",
         ),
         (
             &["integrator.output_times=[0.3]"],

@@ -52,6 +52,16 @@ pub struct RunConfig {
     pub output_times: Vec<f64>,
     /// Accepted steps allowed before the run stops with an error.
     pub max_steps: usize,
+    /// The highest order diffsol's variable-order BDF may run at (1–5; `None`: 5, its own
+    /// limit). Only orders 1 and 2 are A-stable: orders 3–5 are A(α)-stable with α = 86.0°,
+    /// 73.4°, 51.8°, so weakly damped fast oscillations (eigenvalues within 90° − α of the
+    /// imaginary axis, such as the acoustic modes of the low-Mach limit) are amplified at
+    /// some steps of the size of their period and force the step down to it
+    /// (`examples/weakly_damped_acoustics.rs`). diffsol 0.19 has no such setting; the driver
+    /// enforces it by restarting the method at order 1 (`state_mut`, which drops the history
+    /// and keeps y, dy and the step) after each step at whose end diffsol raised the order
+    /// above the cap. Refused for every other method.
+    pub bdf_max_order: Option<usize>,
 }
 
 impl RunConfig {
@@ -63,6 +73,7 @@ impl RunConfig {
             t_end,
             output_times: Vec::new(),
             max_steps: 10_000_000,
+            bdf_max_order: None,
         }
     }
 }
@@ -86,8 +97,12 @@ pub struct RunStatistics {
     pub newton_iterations: usize,
     /// diffsol solvers rebuilt from their state (sparsity changes, state modified by an operator).
     pub solver_rebuilds: usize,
-    /// For diffsol methods: `steps_at_order[k]` accepted steps were taken at order k (BDF's
-    /// variable order; the fixed order of a Runge–Kutta tableau).
+    /// Restarts at order 1 that enforced [`RunConfig::bdf_max_order`].
+    pub order_restarts: usize,
+    /// For diffsol methods: `steps_at_order[k]` accepted steps ended at order k (BDF's
+    /// variable order, which diffsol may change at the end of a step for the next one; the
+    /// fixed order of a Runge–Kutta tableau). With [`RunConfig::bdf_max_order`] the steps that
+    /// ended above the cap are the [`order_restarts`](Self::order_restarts).
     pub steps_at_order: Vec<usize>,
     pub dt_min: f64,
     pub dt_max: f64,
@@ -265,6 +280,19 @@ where
         )));
     }
     check_finite(cfg.t0, x)?;
+    match (cfg.bdf_max_order, cfg.method) {
+        (Some(order), Method::Bdf) if !(1..=5).contains(&order) => {
+            return Err(RunError::Config(format!(
+                "the BDF order cap must be 1 to 5, not {order}"
+            )))
+        }
+        (Some(_), Method::Bdf) | (None, _) => {}
+        (Some(_), method) => {
+            return Err(RunError::Config(format!(
+                "an order cap applies to bdf only, not to {method}"
+            )))
+        }
+    }
     let outputs = output_schedule(cfg)?;
     let start = Instant::now();
     let mut stats = if cfg.method.is_fixed_step() {
@@ -457,6 +485,7 @@ where
         stats: RunStatistics::default(),
         max_steps: cfg.max_steps,
         initial_dt,
+        max_order: None,
         work: vec![0.0; n],
     };
     let t0 = cfg.t0;
@@ -464,6 +493,7 @@ where
         Ok(match cfg.method {
             Method::Bdf => {
                 let state = problem.bdf_state::<Ls>().map_err(|e| solver_error(t0, e))?;
+                driver.max_order = cfg.bdf_max_order;
                 driver.drive(
                     state,
                     |p, s| p.bdf_solver::<Ls>(s),
@@ -537,6 +567,8 @@ struct DiffsolDriver<'p, 's, 'o, S: SemiDiscreteSystem + ?Sized, O: ?Sized> {
     stats: RunStatistics,
     max_steps: usize,
     initial_dt: Option<f64>,
+    /// [`RunConfig::bdf_max_order`] for the BDF run, `None` for the others.
+    max_order: Option<usize>,
     work: Vec<f64>,
 }
 
@@ -595,6 +627,12 @@ where
                     self.stats.steps_at_order.resize(order + 1, 0);
                 }
                 self.stats.steps_at_order[order] += 1;
+                if self.max_order.is_some_and(|cap| order > cap) {
+                    // A restart: diffsol re-initialises its history at order 1 from (y, dy)
+                    // before the next step (`RunConfig::bdf_max_order`).
+                    solver.state_mut();
+                    self.stats.order_restarts += 1;
+                }
                 // The operator works on a copy: taking `state_mut()` would make diffsol treat
                 // the state as modified and restart its history on every step.
                 self.work.copy_from_slice(as_slice(solver.state().y));

@@ -73,6 +73,38 @@ impl LinearSystem {
         });
         s
     }
+
+    /// A model of the low-Mach limit: a slow oscillator (s, c), s' = c, c' = −s, driving
+    /// `modes` fast damped ones, q_m'' + 2ζω_m q_m' + ω_m² (q_m − s) = 0 with ω_m = m·ω
+    /// (state [s, c, q_1, q_1', …]). The fast modes follow the slow state (q_m ≈ s); their
+    /// eigenvalues −ζω_m ± iω_m√(1 − ζ²) lie at the angle arccos ζ from the negative real
+    /// axis. Start it with [`Self::driven_oscillators_start`].
+    pub fn driven_oscillators(omega: f64, zeta: f64, modes: usize) -> Self {
+        let n = 2 + 2 * modes;
+        let mut a = vec![0.0; n * n];
+        a[1] = 1.0;
+        a[n] = -1.0;
+        for m in 0..modes {
+            let w = omega * (m + 1) as f64;
+            let (q, p) = (2 + 2 * m, 3 + 2 * m);
+            a[q * n + p] = 1.0;
+            a[p * n + q] = -w * w;
+            a[p * n + p] = -2.0 * zeta * w;
+            a[p * n] = w * w;
+        }
+        Self::new(n, a)
+    }
+
+    /// The start on the slow manifold of [`Self::driven_oscillators`]: s = 0, c = 1 and every
+    /// q_m = s, q_m' = s' (so s(t) = sin t and the fast modes carry O(1/ω²) only).
+    pub fn driven_oscillators_start(modes: usize) -> Vec<f64> {
+        let mut x = vec![0.0; 2 + 2 * modes];
+        x[1] = 1.0;
+        for m in 0..modes {
+            x[3 + 2 * m] = 1.0;
+        }
+        x
+    }
 }
 
 impl SemiDiscreteSystem for LinearSystem {

@@ -654,3 +654,89 @@ fn leapfrog_is_second_order_with_a_velocity_dependent_force() {
         );
     }
 }
+
+/// The low-Mach mechanism on a model (`LinearSystem::driven_oscillators`, ζ = 0.01, four fast
+/// modes): diffsol's variable-order BDF climbs to orders 3–5, which are not A-stable for
+/// eigenvalues 0.6° from the imaginary axis, and its steps then grow like the fast frequency
+/// ω; capped at order 2 (`RunConfig::bdf_max_order`), like the A-stable ESDIRK34 and
+/// TR-BDF2, its step count does not depend on ω. Measured (rtol 1e-6, t = 10, ω = 10² → 10³):
+/// BDF 7 681 → 78 200, BDF ≤ 2 7 530 → 7 855, TR-BDF2 2 897 → 2 926, ESDIRK34 1 586 → 1 507
+/// (`cargo run --release -p pmol-integrators --example weakly_damped_acoustics`).
+#[test]
+fn bdf_capped_at_order_two_steps_over_weakly_damped_fast_modes() {
+    let modes = 4;
+    let steps_and_error = |method: Method, cap: Option<usize>, omega: f64| {
+        let mut system = LinearSystem::driven_oscillators(omega, 0.01, modes);
+        let mut x = LinearSystem::driven_oscillators_start(modes);
+        let mut cfg = adaptive(method, 1e-6, 10.0);
+        cfg.control = StepControl::Adaptive {
+            rtol: 1e-6,
+            atol: 1e-6,
+            initial_dt: None,
+        };
+        cfg.bdf_max_order = cap;
+        let stats = run(&mut system, &mut x, &cfg, &mut ()).unwrap();
+        // s(t) = sin t exactly: the fast modes do not act back on the slow oscillator.
+        (stats, (x[0] - 10f64.sin()).abs())
+    };
+    let (free_slow, _) = steps_and_error(Method::Bdf, None, 1e2);
+    let (free_fast, _) = steps_and_error(Method::Bdf, None, 1e3);
+    assert!(
+        free_fast.steps > 5 * free_slow.steps,
+        "uncapped BDF: {} → {} steps",
+        free_slow.steps,
+        free_fast.steps
+    );
+    assert!(free_fast.steps_at_order.iter().skip(3).sum::<usize>() > free_fast.steps / 2);
+    for (method, cap) in [
+        (Method::Bdf, Some(2)),
+        (Method::TrBdf2, None),
+        (Method::Esdirk34, None),
+    ] {
+        let (slow, _) = steps_and_error(method, cap, 1e2);
+        let (fast, error) = steps_and_error(method, cap, 1e3);
+        let ratio = fast.steps as f64 / slow.steps as f64;
+        assert!(
+            ratio < 1.2,
+            "{method} (cap {cap:?}): {} → {} steps",
+            slow.steps,
+            fast.steps
+        );
+        assert!(error < 2e-3, "{method} (cap {cap:?}): error in s {error:e}");
+        if cap.is_some() {
+            // Only the steps at whose end diffsol raised the order to 3 were above the cap,
+            // and each of them was followed by a restart.
+            assert_eq!(fast.steps_at_order.len(), 4);
+            assert_eq!(fast.steps_at_order[3], fast.order_restarts);
+            assert!(fast.order_restarts > 0);
+        }
+    }
+}
+
+#[test]
+fn an_order_cap_is_refused_outside_bdf_and_outside_one_to_five() {
+    for (method, cap) in [
+        (Method::Esdirk34, 2),
+        (Method::Rk4, 2),
+        (Method::Bdf, 0),
+        (Method::Bdf, 6),
+    ] {
+        let mut system = Logistic;
+        let mut x = vec![0.1];
+        let mut cfg = if method.is_adaptive() {
+            adaptive(method, 1e-6, 1.0)
+        } else {
+            fixed(method, 0.1, 1.0)
+        };
+        cfg.bdf_max_order = Some(cap);
+        match run(&mut system, &mut x, &cfg, &mut ()) {
+            Err(RunError::Config(message)) => assert!(
+                message.contains("order cap") && message.contains(&cap.to_string())
+                    || message.contains(&method.to_string()),
+                "{message}"
+            ),
+            other => panic!("{method} with cap {cap}: {other:?}"),
+        }
+        assert_eq!(x, [0.1], "nothing is integrated");
+    }
+}

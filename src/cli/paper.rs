@@ -20,7 +20,6 @@ use crate::scene::Scene;
 use crate::study::runner::{observed_orders, run_all, Record};
 use crate::study::{plot, stability, Study};
 use pmol_integrators::catalogue::{catalogue, IntegratorInfo};
-use pmol_integrators::RunConfig;
 
 pub struct PaperArgs {
     pub out: PathBuf,
@@ -67,7 +66,7 @@ fn run_scene(path: &Path, sets: &[String]) -> SceneRun {
         out.t_end = scene.t_end;
         let (mut scheme, mut x) = scene.build().map_err(|e| e.to_string())?;
         out.n = scheme.len();
-        let cfg = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+        let cfg = scene.run_config();
         let stats = pmol_integrators::run(scheme.as_mut(), &mut x, &cfg, &mut ())
             .map_err(|e| e.to_string())?;
         out.steps = stats.steps;

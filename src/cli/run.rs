@@ -7,7 +7,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pmol_integrators::{Observer, RunConfig, RunStatistics};
+use pmol_integrators::{Observer, RunStatistics};
 
 use crate::output::summary::{density_errors, kinetic_energy_error, Conservation, Summary};
 use crate::output::{csv, vtk};
@@ -121,7 +121,7 @@ pub fn run(args: &RunArgs) -> Result<String, String> {
     prepare_output_dir(&dir, args.force)?;
 
     let initial_totals = scheme.totals(&x);
-    let mut config = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+    let mut config = scene.run_config();
     config.output_times = scene.output_times.clone();
     let progress = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::new(1000);

@@ -1,6 +1,7 @@
 //! Uniform cell grid ("linked cells", Hockney & Eastwood 1988) for fixed-radius search.
 
 use super::{norm_squared, Domain, NeighborError};
+use rayon::prelude::*;
 
 /// Upper bound on the number of cells (2²¹, i.e. 16 MiB of cell starts). A small cut-off in a
 /// large box would otherwise ask for more cells than memory holds; beyond the bound the cells
@@ -17,6 +18,9 @@ pub const MAX_REACH: usize = 2;
 
 /// Cells per axis of the widest stencil.
 const STENCIL: usize = 2 * MAX_REACH + 1;
+
+/// Particles per parallel task of [`CellList::bin`]'s cell lookup.
+const BIN_CHUNK: usize = 1024;
 
 /// Particles binned into a uniform grid over a [`Domain`] with cells at least `radius / reach`
 /// wide, so every pair closer than `radius` lies within `reach` cells of each other on every
@@ -127,8 +131,15 @@ impl<const D: usize> CellList<D> {
         }
 
         let mut particle_cell = std::mem::take(&mut self.particle_cell);
-        particle_cell.clear();
-        particle_cell.extend(positions.iter().map(|x| self.cell_of_position(x)));
+        particle_cell.resize(positions.len(), 0);
+        particle_cell
+            .par_chunks_mut(BIN_CHUNK)
+            .zip(positions.par_chunks(BIN_CHUNK))
+            .for_each(|(cells, positions)| {
+                for (cell, x) in cells.iter_mut().zip(positions) {
+                    *cell = self.cell_of_position(x);
+                }
+            });
         self.particle_cell = particle_cell;
         let total = self.num_cells();
 
@@ -158,15 +169,17 @@ impl<const D: usize> CellList<D> {
         let mut linear = 0;
         for axis in (0..D).rev() {
             let mut offset = x[axis] - self.domain.lo()[axis];
-            if self.domain.periodic()[axis] {
-                offset = offset.rem_euclid(self.domain.lengths()[axis]);
+            let length = self.domain.lengths()[axis];
+            // rem_euclid leaves an offset in [0, L) as it is: the test only skips its fmod.
+            if self.domain.periodic()[axis] && !(0.0..length).contains(&offset) {
+                offset = offset.rem_euclid(length);
             }
-            let last = (self.cells_per_axis[axis] - 1) as f64;
-            // The clamp also catches rem_euclid rounding up to exactly L.
-            let coordinate = (offset * self.cells_per_length[axis])
-                .floor()
-                .clamp(0.0, last);
-            linear = linear * self.cells_per_axis[axis] + coordinate as usize;
+            // For a finite value the saturating cast and the min are floor and the clamp to
+            // [0, n − 1] (which also catches rem_euclid rounding up to exactly L), without
+            // floor's library call (the baseline x86-64 target has no rounding instruction).
+            let coordinate = ((offset * self.cells_per_length[axis]) as usize)
+                .min(self.cells_per_axis[axis] - 1);
+            linear = linear * self.cells_per_axis[axis] + coordinate;
         }
         linear
     }

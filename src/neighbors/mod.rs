@@ -197,6 +197,39 @@ impl<const D: usize> Domain<D> {
     }
 }
 
+/// A slice that the tasks of a parallel pass write through, each to slots that no other task
+/// writes or reads during the pass (the caller's proof; see the `SAFETY` comments).
+struct DisjointWrites<'a, T> {
+    start: *mut T,
+    len: usize,
+    _slice: std::marker::PhantomData<&'a mut [T]>,
+}
+
+// SAFETY: the writes of different threads go to different slots (the contract of `write`), and
+// the exclusive borrow of the slice lasts as long as the wrapper.
+unsafe impl<T: Send> Sync for DisjointWrites<'_, T> {}
+
+impl<'a, T: Copy> DisjointWrites<'a, T> {
+    fn new(slice: &'a mut [T]) -> Self {
+        Self {
+            start: slice.as_mut_ptr(),
+            len: slice.len(),
+            _slice: std::marker::PhantomData,
+        }
+    }
+
+    /// Writes `value` at `index` (checked against the length).
+    ///
+    /// # Safety
+    /// No other thread writes or reads slot `index` while the wrapper lives.
+    #[inline]
+    unsafe fn write(&self, index: usize, value: T) {
+        assert!(index < self.len, "slot {index} of {}", self.len);
+        // SAFETY: in bounds (checked above), and exclusive by the caller's contract.
+        unsafe { self.start.add(index).write(value) }
+    }
+}
+
 /// Particles per sequential task in the parallel build: large enough to amortise rayon's
 /// scheduling, small enough to balance two cores on a few thousand particles.
 const PARTICLES_PER_TASK: usize = 256;
@@ -239,10 +272,12 @@ pub struct NeighborList<const D: usize> {
     /// The entries j > i of the rows of each block of [`PARTICLES_PER_TASK`] particles,
     /// written by one task of a build (kept between builds).
     block_rows: Vec<Vec<u32>>,
-    /// Per row, the number of entries j > i, then the next free slot below the diagonal
-    /// (while a build scatters the entries j < i).
+    /// Per row, the number of entries j > i.
     upper_lengths: Vec<usize>,
-    cursor: Vec<usize>,
+    /// Per stripe of rows and per row j, the count of the stripe's entries (i, j) with
+    /// i < j, then the stripe's next free slot in row j's lower part (while a build
+    /// scatters).
+    cursors: Vec<u32>,
     reference_positions: Vec<[f64; D]>,
     builds: u64,
 }
@@ -266,7 +301,7 @@ impl<const D: usize> NeighborList<D> {
             mirror: Vec::new(),
             block_rows: Vec::new(),
             upper_lengths: Vec::new(),
-            cursor: Vec::new(),
+            cursors: Vec::new(),
             reference_positions: Vec::new(),
             builds: 0,
         })
@@ -288,17 +323,22 @@ impl<const D: usize> NeighborList<D> {
     /// One parallel pass over blocks of `PARTICLES_PER_TASK` particles finds each pair once:
     /// each task writes, for the particles i of its block, the sorted neighbours j > i into
     /// the block's own buffer (the distance is formed for the candidates j > i only, half of
-    /// them: the candidate scan is the cost of a build). A serial pass then counts the entries
-    /// j < i of every row, and one more scatters the rows: row i's entries j > i into its
-    /// upper part, and i into the lower part of each row j, which comes out ascending because
-    /// the rows i are taken in ascending order; the same pass records the mirror of every
-    /// entry. Every row depends only on the positions, so the result is bit-for-bit the same
-    /// for any number of threads, and equal to the rows of every candidate's distance test
-    /// (the minimum image negates exactly, so r_ij = r_ji bit for bit). The serial passes
-    /// cost about 2 ms of a 10⁴-particle, 4.4·10⁵-entry build, which limits the gain on two
-    /// threads: `benches/sph_taylor_green.rs` (case `neighbor_build`, Taylor–Green 100²)
-    /// measures 7.0 ms per build on one thread and 4.5 ms on two, against 10.1 and 5.3 ms
-    /// for the build that tested every candidate (a temporary timing example).
+    /// them: the candidate scan is the cost of a build). The rows are then scattered in
+    /// stripes of consecutive blocks, one per rayon thread: each stripe counts the entries
+    /// (i, j) it gives every row j (in parallel), a serial prefix pass turns the counts into
+    /// the row offsets and each stripe's first slot in each row's lower part, and each stripe
+    /// scatters its rows i in ascending order (in parallel): row i's entries j > i into its
+    /// upper part, and i into the next slot of its run in row j's lower part, which comes out
+    /// ascending because the runs are in stripe order; the same pass records the mirror of
+    /// every entry. The stripes write disjoint slots through `DisjointWrites` (the one use
+    /// of `unsafe` here; its `SAFETY` comment gives the argument). Every row depends only on
+    /// the positions, so the result is bit-for-bit the same for any number of threads (and
+    /// stripes), and equal to the rows of every candidate's distance test (the minimum image
+    /// negates exactly, so r_ij = r_ji bit for bit). `benches/sph_taylor_green.rs` (case
+    /// `neighbor_build`, Taylor–Green 100², 4.4·10⁵ entries) measures 6.8 ms per build on one
+    /// thread and 3.8–4.0 ms on two (two runs), against 7.0 and 4.5 ms with the counting and scattering
+    /// serial, and 10.1 and 5.3 ms for the build that tested every candidate (a temporary
+    /// timing example).
     ///
     /// On error the previous rows are left unchanged (the cells are rebinned).
     pub fn update(&mut self, positions: &[[f64; D]]) -> Result<(), NeighborError> {
@@ -331,48 +371,78 @@ impl<const D: usize> NeighborList<D> {
                 }
             });
         // Row i holds its entries j < i (the i of the rows i < j listing j), then its own
-        // j > i: the lengths of the first are counted from the second.
-        self.cursor.clear();
-        self.cursor.resize(n, 0);
-        for rows in &self.block_rows[..blocks] {
-            for &j in rows {
-                self.cursor[j as usize] += 1;
-            }
-        }
+        // j > i. The rows are cut into one stripe of consecutive blocks per thread; each
+        // stripe counts the entries it gives every row j, and gets in row j's lower part the
+        // run of slots after those of the earlier stripes.
         let total = 2 * self.upper_lengths.iter().sum::<usize>();
         if total > u32::MAX as usize {
             return Err(NeighborError::TooManyEntries { count: total });
         }
+        let blocks_per_stripe = blocks.div_ceil(rayon::current_num_threads()).max(1);
+        let stripes = blocks.div_ceil(blocks_per_stripe).max(1);
+        self.cursors.resize(stripes * n, 0);
+        let block_rows = &self.block_rows[..blocks];
+        self.cursors
+            .par_chunks_mut(n.max(1))
+            .zip(block_rows.par_chunks(blocks_per_stripe))
+            .for_each(|(counts, rows)| {
+                counts.fill(0);
+                for &j in rows.iter().flatten() {
+                    counts[j as usize] += 1;
+                }
+            });
+        // Offsets, and each stripe's first slot in every row.
         self.offsets.clear();
         self.offsets.push(0);
         for i in 0..n {
-            let end = self.offsets[i] + self.cursor[i] + self.upper_lengths[i];
-            self.offsets.push(end);
-        }
-        self.neighbors.clear();
-        self.neighbors.resize(total, 0);
-        self.mirror.clear();
-        self.mirror.resize(total, 0);
-        self.cursor.copy_from_slice(&self.offsets[..n]);
-        // Rows i in ascending order: each entry j > i goes to the upper part of row i and
-        // gives row j its next entry below the diagonal, which therefore comes out ascending.
-        for (block, rows) in self.block_rows[..blocks].iter().enumerate() {
-            let first = block * PARTICLES_PER_TASK;
-            let mut read = 0;
-            for i in first..(first + PARTICLES_PER_TASK).min(n) {
-                let length = self.upper_lengths[i];
-                let upper = self.offsets[i + 1] - length;
-                for (e, &j) in (upper..).zip(&rows[read..read + length]) {
-                    let lower = self.cursor[j as usize];
-                    self.cursor[j as usize] += 1;
-                    self.neighbors[e] = j;
-                    self.neighbors[lower] = i as u32;
-                    self.mirror[e] = lower as u32;
-                    self.mirror[lower] = e as u32;
-                }
-                read += length;
+            let mut slot = self.offsets[i];
+            for s in 0..stripes {
+                let count = self.cursors[s * n + i] as usize;
+                self.cursors[s * n + i] = slot as u32;
+                slot += count;
             }
+            self.offsets.push(slot + self.upper_lengths[i]);
         }
+        // Every slot is written below, so only a longer list needs new (zeroed) storage.
+        self.neighbors.resize(total, 0);
+        self.mirror.resize(total, 0);
+        let neighbors = DisjointWrites::new(&mut self.neighbors);
+        let mirror = DisjointWrites::new(&mut self.mirror);
+        let (offsets, upper_lengths) = (&self.offsets, &self.upper_lengths);
+        // Rows i in ascending order within each stripe: each entry j > i goes to the upper part
+        // of row i and gives row j its next slot below the diagonal, which therefore comes out
+        // ascending (the stripes' runs are in stripe order).
+        self.cursors
+            .par_chunks_mut(n.max(1))
+            .zip(block_rows.par_chunks(blocks_per_stripe))
+            .enumerate()
+            .for_each(|(stripe, (cursor, rows))| {
+                let first_block = stripe * blocks_per_stripe;
+                for (b, rows) in rows.iter().enumerate() {
+                    let first = (first_block + b) * PARTICLES_PER_TASK;
+                    let mut read = 0;
+                    for i in first..(first + PARTICLES_PER_TASK).min(n) {
+                        let length = upper_lengths[i];
+                        let upper = offsets[i + 1] - length;
+                        for (e, &j) in (upper..).zip(&rows[read..read + length]) {
+                            let lower = cursor[j as usize] as usize;
+                            cursor[j as usize] += 1;
+                            // SAFETY: slot e is in row i's upper part, which only the stripe
+                            // holding row i writes; slot `lower` is in the run of row j's lower
+                            // part reserved for this stripe (as many slots as it counted
+                            // entries for j above), which no other stripe writes. Each slot is
+                            // written once, and nothing reads either list until the join.
+                            unsafe {
+                                neighbors.write(e, j);
+                                neighbors.write(lower, i as u32);
+                                mirror.write(e, lower as u32);
+                                mirror.write(lower, e as u32);
+                            }
+                        }
+                        read += length;
+                    }
+                }
+            });
 
         self.reference_positions.clear();
         self.reference_positions.extend_from_slice(positions);
@@ -667,26 +737,36 @@ mod tests {
         }
     }
 
+    /// On 2 and 3 threads the rows are scattered by 2 and 3 stripes of 24 blocks (one each
+    /// on one thread): the same list, and the all-pairs rows with consistent mirrors.
     #[test]
-    fn identical_on_one_and_two_threads() {
+    fn identical_on_one_two_and_three_threads() {
         let domain = Domain::new([0.0; 3], [1.0, 2.0, 1.5], [true, false, true]).unwrap();
         let positions = random_positions(6000, &domain, 7);
-        let build_on = |threads: usize| {
+        let in_pool = |threads: usize, work: &(dyn Fn() -> NeighborList<3> + Sync)| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| NeighborList::build(&positions, domain, 0.12).unwrap())
+            pool.install(work)
         };
-        let one = build_on(1);
-        let two = build_on(2);
+        let build = || NeighborList::build(&positions, domain, 0.12).unwrap();
+        let one = in_pool(1, &build);
         // Expected 2000·(4/3)π·0.12³ ≈ 14.5 neighbours per particle.
         assert!(
             one.neighbors().len() > 10 * positions.len(),
             "too few pairs to be a test"
         );
-        assert_eq!(one.offsets(), two.offsets());
-        assert_eq!(one.neighbors(), two.neighbors());
+        for threads in [2, 3] {
+            let other = in_pool(threads, &build);
+            assert_eq!(one.offsets(), other.offsets(), "{threads} threads");
+            assert_eq!(one.neighbors(), other.neighbors(), "{threads} threads");
+            assert_eq!(one.mirror(), other.mirror(), "{threads} threads");
+        }
+        in_pool(3, &|| {
+            check_against_all_pairs(domain, 0.12, &positions).unwrap();
+            build()
+        });
     }
 
     #[test]

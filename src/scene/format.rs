@@ -146,6 +146,8 @@
 //! # dt = 1e-4                      #   or a constant dt, not both
 //! # rtol = 1e-6                    # adaptive methods (tsit45, bdf, tr_bdf2, esdirk34): rtol,
 //! # atol = 1e-8                    #   and atol (default: atol = rtol)
+//! # max_order = 2                  # bdf: highest order, 1–5 (default 5); 2 keeps it A-stable
+//! #                                #   for weakly damped fast waves (RunConfig::bdf_max_order)
 //! output_times = [0.05, 0.1]       # optional: snapshot times in (0, t_end)
 //!
 //! [[bodies]]                       # optional: rigid bodies, one table per body; their state
@@ -555,6 +557,8 @@ pub struct IntegratorSection {
     pub dt: Option<f64>,
     pub rtol: Option<f64>,
     pub atol: Option<f64>,
+    /// bdf only: the highest order (1–5).
+    pub max_order: Option<usize>,
     #[serde(default)]
     pub output_times: Vec<f64>,
 }

@@ -10,7 +10,7 @@ pub mod overrides;
 
 use std::path::{Path, PathBuf};
 
-use pmol_integrators::{Method, StepControl};
+use pmol_integrators::{Method, RunConfig, StepControl};
 
 use crate::euler::Primitive;
 use crate::flux::Flux;
@@ -133,6 +133,8 @@ pub struct Scene {
     pub knudsen: Option<f64>,
     pub method: Method,
     pub control: StepControl,
+    /// `integrator.max_order` (bdf only; [`RunConfig::bdf_max_order`]).
+    pub bdf_max_order: Option<usize>,
     pub output_times: Vec<f64>,
     /// `[[bodies]]` (sph rigid bodies; empty without).
     pub bodies: Vec<bodies::BodySpec>,
@@ -154,6 +156,14 @@ fn one_of(kind: &str, value: &str, names: &[&str]) -> String {
 }
 
 impl Scene {
+    /// The run of the scene's `[integrator]` from t = 0 to `t_end` (method, step control and
+    /// BDF order cap; no output times).
+    pub fn run_config(&self) -> RunConfig {
+        let mut config = RunConfig::new(self.method, self.control, 0.0, self.t_end);
+        config.bdf_max_order = self.bdf_max_order;
+        config
+    }
+
     /// Reads the scene at `path`, applies the `--set key.path=value` arguments in order and
     /// validates the result.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Self, SceneError> {
@@ -232,6 +242,22 @@ impl Scene {
         let physics = parse_physics(path, &file, d)?;
         let scheme = parse_scheme(path, &file)?;
         let (method, control) = parse_integrator(path, &file)?;
+        let bdf_max_order = match (file.integrator.max_order, method) {
+            (Some(order), Method::Bdf) if (1..=5).contains(&order) => Some(order),
+            (Some(order), Method::Bdf) => {
+                return Err(invalid(
+                    path,
+                    format!("integrator.max_order = {order} must be 1 to 5"),
+                ))
+            }
+            (Some(_), other) => {
+                return Err(invalid(
+                    path,
+                    format!("integrator.max_order applies to bdf only, not to {other}"),
+                ))
+            }
+            (None, _) => None,
+        };
         let bodies = bodies::parse_bodies(path, &file, d)?;
         let output_times = file.integrator.output_times.clone();
         if let Some(t) = output_times
@@ -262,6 +288,7 @@ impl Scene {
             knudsen: file.physics.knudsen,
             method,
             control,
+            bdf_max_order,
             output_times,
             bodies,
         };

@@ -118,7 +118,7 @@ pub struct PistonOutcome {
 pub fn prescribed_piston(scene: &Scene) -> Result<PistonOutcome, String> {
     let exact = exact_prescribed_piston(scene)?;
     let (mut system, mut x, _) = piston_system(scene)?;
-    let cfg = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+    let cfg = scene.run_config();
     let stats = run(&mut *system, &mut x, &cfg, &mut ()).map_err(|e| e.to_string())?;
     let (l1, shock_position_error) = prescribed_piston_errors(&*system, &x, scene.t_end, &exact)?;
     Ok(PistonOutcome {
@@ -166,7 +166,7 @@ impl Observer for Trajectory {
 pub fn free_piston_trajectory_errors(scene: &Scene) -> Result<(f64, f64), String> {
     let exact = exact_free_piston(scene)?;
     let (mut system, mut x, (drift, velocity)) = piston_system(scene)?;
-    let mut cfg = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+    let mut cfg = scene.run_config();
     cfg.output_times = (1..)
         .map(|k| 0.1 * k as f64)
         .take_while(|&t| t < scene.t_end - 1e-12)

@@ -10,7 +10,6 @@ use crate::norms::error_norms;
 use crate::output::summary::{density_errors, kinetic_energy_error, Conservation};
 use crate::scene::Scene;
 use crate::scheme::Fields;
-use pmol_integrators::RunConfig;
 
 /// The outcome of one setup.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -66,7 +65,7 @@ fn reference_key(setup: &Setup) -> Vec<String> {
 pub fn run_reference(setup: &Setup) -> ReferenceRun {
     let scene = Scene::load(&setup.scene, &setup.arguments()).map_err(|e| e.to_string())?;
     let (mut scheme, mut x) = scene.build().map_err(|e| e.to_string())?;
-    let config = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+    let config = scene.run_config();
     pmol_integrators::run(scheme.as_mut(), &mut x, &config, &mut ()).map_err(|e| e.to_string())?;
     Ok(scheme.fields(&x))
 }
@@ -115,7 +114,7 @@ fn run_into(
     let (mut scheme, mut x) = scene.build().map_err(|e| e.to_string())?;
     record.n = scheme.len();
     let initial = scheme.totals(&x);
-    let config = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+    let config = scene.run_config();
     let stats = pmol_integrators::run(scheme.as_mut(), &mut x, &config, &mut ())
         .map_err(|e| e.to_string())?;
     record.steps = stats.steps;

@@ -36,10 +36,11 @@
 //!
 //! Measured with `benches/sph_taylor_green.rs` (Taylor–Green 100², leapfrog without shifting,
 //! list builds included; its `leapfrog_gather` case runs the gather pass in the same run), on
-//! an idle box: 4.04 against 5.30 ms per step on 2 threads, 7.18 against 8.77 on one. With
-//! the two passes apart (pass 2 reading the slots back from memory) it was 4.70 against 5.25
-//! and 8.90 against 9.14. The 3D box of the bench (92 interacting pairs among 250 list
-//! entries per particle): 121 against 143 ms on one thread, 70.6 against 72.3 on two (a
+//! a nearly idle box: 3.91–3.96 against 5.12–5.22 ms per step on 2 threads, 7.04–7.12 against
+//! 9.01–9.30 on one. With the two passes apart (pass 2 reading the slots back from memory; an
+//! older list build) it was 4.70 against 5.25 and 8.90 against 9.14. The 3D box of the bench
+//! (92 interacting pairs among 250 list entries per particle): 116–121 against 143 ms on one
+//! thread, 69.4–73.8 against 73.0–73.5 on two (a
 //! neighbour reach spans three lattice planes, 3072 rows, so on two threads a fifth of the
 //! rows are deferred, and the slots of three planes, 25 MB, do not fit in the cache).
 

@@ -57,10 +57,12 @@ pub struct RunConfig {
     /// 73.4°, 51.8°, so weakly damped fast oscillations (eigenvalues within 90° − α of the
     /// imaginary axis, such as the acoustic modes of the low-Mach limit) are amplified at
     /// some steps of the size of their period and force the step down to it
-    /// (`examples/weakly_damped_acoustics.rs`). diffsol 0.19 has no such setting; the driver
+    /// (`integrators/examples/weakly_damped_acoustics.rs`). diffsol 0.19 has no such setting; the driver
     /// enforces it by restarting the method at order 1 (`state_mut`, which drops the history
     /// and keeps y, dy and the step) after each step at whose end diffsol raised the order
-    /// above the cap. Refused for every other method.
+    /// above the cap; the first order-1 step often fails the error test, so the cap pays off
+    /// only where the instability costs more (on the model it does; on the SPH Taylor–Green
+    /// vortex at 50² it does not: scenes/README.md, session 10). Refused for every other method.
     pub bdf_max_order: Option<usize>,
 }
 

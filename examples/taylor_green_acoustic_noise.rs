@@ -65,7 +65,9 @@ fn main() {
         let k = ((window / 0.5 - 1.0) / 2.0).round().max(2.0) as usize;
         let steps = (t_end / dt).round() as usize;
         let n = x.len();
-        let particles = n / 5;
+        let particles = scheme.moving();
+        // Positions, velocities (2D) and densities (continuity): the blocks below.
+        assert_eq!(n, 5 * particles, "state layout of the Taylor–Green scene");
         let blocks = [
             ("positions", 0..2 * particles),
             ("velocities", 2 * particles..4 * particles),

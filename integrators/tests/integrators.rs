@@ -730,11 +730,19 @@ fn an_order_cap_is_refused_outside_bdf_and_outside_one_to_five() {
         };
         cfg.bdf_max_order = Some(cap);
         match run(&mut system, &mut x, &cfg, &mut ()) {
-            Err(RunError::Config(message)) => assert!(
-                message.contains("order cap") && message.contains(&cap.to_string())
-                    || message.contains(&method.to_string()),
-                "{message}"
-            ),
+            Err(RunError::Config(message)) => {
+                // The message names the cap, and what is wrong with it: its value for bdf,
+                // the method otherwise.
+                let culprit = if method == Method::Bdf {
+                    format!("not {cap}")
+                } else {
+                    format!("not to {method}")
+                };
+                assert!(
+                    message.contains("order cap") && message.contains(&culprit),
+                    "{message}"
+                );
+            }
             other => panic!("{method} with cap {cap}: {other:?}"),
         }
         assert_eq!(x, [0.1], "nothing is integrated");

@@ -11,6 +11,7 @@
 //! | `leapfrog_post_step` (shifting after every step, `shifting.rs`) | 2 (leapfrog restarts after a shift) + 1 shift and 1 correction pass | +1.11e-2 at 100², −2.55e-2 at 50² |
 //! | `leapfrog` (no shifting) | 1 | −0.30 at 50² |
 //! | `leapfrog_gather` (the same, every pair formed from both sides; also in 3D) | 1 | the same to round-off |
+//! | `leapfrog_verlet_skin` (the same, the list rebuilt at Verlet's skin/2: no relative-displacement test, `NeighborList::needs_rebuild`) | 1 | the same bits |
 //!
 //! Without shifting the rates pass forms each pair once (`src/scheme/sph/symmetric.rs`); the
 //! `leapfrog_gather` case turns that off (`SphScheme::set_symmetric_pairs`), so the ratio of
@@ -25,6 +26,16 @@
 //! fused sweep of `symmetric.rs` and the half-scan build: 4.70–4.81 ms, 7.1–6.9×.) The
 //! neighbour list alone (`neighbor_build`, below): 6.8 ms per build on one thread, 3.8–4.0 ms
 //! on two, rebuilt every ~8 leapfrog steps.
+//!
+//! Session 11 added the relative-displacement test of the list (`NeighborList::needs_rebuild`):
+//! the leapfrog case now builds its list once in its 40 timed steps, `leapfrog_verlet_skin` 5
+//! times, with the same bits. The box was then too loaded for absolute figures (its second
+//! core mostly taken by the host: `neighbor_build` 4.2 ms on 2 threads against 4.4 ms on one;
+//! leapfrog 4.71 ms/step on 2 threads, 8.50 on one, and `leapfrog_verlet_skin` 5.65 and 6.07
+//! in the same run, i.e. noise larger than the effect). Measured instead with the two builds
+//! side by side, one thread each, pinned one per core (`taskset`), so that both see the same
+//! load, over 900 leapfrog steps from t = 0 (44 list builds against 95; a temporary timing
+//! example, not kept): step time new/old 0.82–1.23 over ten pairs, median 0.93.
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the
@@ -145,6 +156,7 @@ fn bench_case<const D: usize, S: ExplicitStepper + Send>(
     timed_steps: usize,
     criterion_samples: bool,
     symmetric_pairs: bool,
+    relative_neighbor_test: bool,
 ) {
     let mut group = c.benchmark_group(name);
     group.sample_size(10);
@@ -154,6 +166,7 @@ fn bench_case<const D: usize, S: ExplicitStepper + Send>(
     for (slot, threads) in [1, 2].into_iter().enumerate() {
         let mut scheme = build_scheme::<D>(scene).unwrap();
         scheme.set_symmetric_pairs(symmetric_pairs);
+        scheme.set_relative_neighbor_test(relative_neighbor_test);
         let particles = scheme.moving();
         group.throughput(Throughput::Elements(particles as u64));
         let mut x = scheme.initial_state();
@@ -268,6 +281,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         10,
         true,
         true,
+        true,
     );
     bench_case::<2, _>(
         c,
@@ -276,6 +290,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         ModifiedEulerReuse::default(),
         1,
         40,
+        true,
         true,
         true,
     );
@@ -287,6 +302,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         leapfrog_for::<2>(&scene),
         2,
         40,
+        true,
         true,
         true,
     );
@@ -301,6 +317,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         40,
         true,
         true,
+        true,
     );
     bench_case::<2, _>(
         c,
@@ -311,6 +328,20 @@ fn taylor_green_2d(c: &mut Criterion) {
         40,
         true,
         true,
+        true,
+    );
+    // The same with the list rebuilt at Verlet's skin/2 (no relative-displacement test): the
+    // ratio of the two lines is what the test saves.
+    bench_case::<2, _>(
+        c,
+        "sph_2d_taylor_green_100x100_leapfrog_verlet_skin",
+        &scene,
+        leapfrog_for::<2>(&scene),
+        1,
+        40,
+        false,
+        true,
+        false,
     );
     // The same with every pair formed from both sides (the gather pass): the speed-up of the
     // symmetric pass is the ratio of the two leapfrog lines.
@@ -323,6 +354,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         40,
         true,
         false,
+        true,
     );
 }
 
@@ -338,6 +370,7 @@ fn box_3d(c: &mut Criterion) {
         6,
         false,
         true,
+        true,
     );
     bench_case::<3, _>(
         c,
@@ -348,6 +381,7 @@ fn box_3d(c: &mut Criterion) {
         6,
         false,
         false,
+        true,
     );
     let text = BOX_3D.replace(
         "[integrator]",
@@ -364,6 +398,7 @@ fn box_3d(c: &mut Criterion) {
         4,
         false,
         true,
+        true,
     );
     bench_case::<3, _>(
         c,
@@ -373,6 +408,7 @@ fn box_3d(c: &mut Criterion) {
         4,
         2,
         false,
+        true,
         true,
     );
 }

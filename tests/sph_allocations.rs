@@ -25,11 +25,21 @@ static GLOBAL: Counting = Counting;
 /// no allocation grows with the number of rebuilds.
 fn assert_no_allocation_after_warm_up<const D: usize>(scheme: &mut SphScheme<D>, label: &str) {
     let x = scheme.initial_state();
-    // The same state shifted by more than half the skin: the list must be rebuilt.
+    // Every other particle shifted by the skin one way, the others the other way: relative
+    // moves of twice the skin, so the list must be rebuilt (a uniform shift would not need a
+    // rebuild: `NeighborList::needs_rebuild`).
     let mut shifted = x.clone();
     let shift = scheme.neighbor_list().skin();
-    for c in &mut shifted[..scheme.layout().velocities()] {
-        *c += shift;
+    let dimension = D;
+    for (k, c) in shifted[..scheme.layout().velocities()]
+        .iter_mut()
+        .enumerate()
+    {
+        *c += if (k / dimension).is_multiple_of(2) {
+            shift
+        } else {
+            -shift
+        };
     }
     let mut dxdt = vec![0.0; x.len()];
     scheme.rhs(0.0, &shifted, &mut dxdt);

@@ -230,6 +230,14 @@ impl<'a, T: Copy> DisjointWrites<'a, T> {
     }
 }
 
+/// The largest cell distance k of the relative test of [`NeighborList::needs_rebuild`]
+/// (cells of half the search radius: pairs up to twice the search radius apart at the build).
+pub const RELATIVE_MAX_REACH: usize = 4;
+
+/// Widens the reach radius of the relative test against the rounding of cell coordinates, as
+/// `cell_list.rs` widens its cells.
+const RELATIVE_WIDTH_MARGIN: f64 = 1.0 + 1e-6;
+
 /// Particles per sequential task in the parallel build: large enough to amortise rayon's
 /// scheduling, small enough to balance two cores on a few thousand particles.
 const PARTICLES_PER_TASK: usize = 256;
@@ -280,6 +288,20 @@ pub struct NeighborList<const D: usize> {
     cursors: Vec<u32>,
     reference_positions: Vec<[f64; D]>,
     builds: u64,
+    /// The relative-displacement test of [`needs_rebuild`](Self::needs_rebuild) (sized by
+    /// each build, so that the test does not allocate): per cell of the last build, the mean
+    /// displacement of its particles and their largest deviation from it.
+    cell_mean_displacement: Vec<[f64; D]>,
+    cell_spread: Vec<f64>,
+    /// The positions of the last relative test that found the list complete, what it left of
+    /// the skin (`checkpoint_margin`, ≤ 0: none), the largest displacement since the build
+    /// then, and the pair distance at the build below which its bound holds.
+    checkpoint: Vec<[f64; D]>,
+    checkpoint_margin: f64,
+    checkpoint_moved: f64,
+    checkpoint_cover: f64,
+    /// Whether test 2 of [`needs_rebuild`](Self::needs_rebuild) runs (default true).
+    relative_test: bool,
 }
 
 impl<const D: usize> NeighborList<D> {
@@ -304,6 +326,13 @@ impl<const D: usize> NeighborList<D> {
             cursors: Vec::new(),
             reference_positions: Vec::new(),
             builds: 0,
+            cell_mean_displacement: Vec::new(),
+            cell_spread: Vec::new(),
+            checkpoint: Vec::new(),
+            checkpoint_margin: 0.0,
+            checkpoint_moved: 0.0,
+            checkpoint_cover: 0.0,
+            relative_test: true,
         })
     }
 
@@ -447,30 +476,208 @@ impl<const D: usize> NeighborList<D> {
         self.reference_positions.clear();
         self.reference_positions.extend_from_slice(positions);
         self.builds += 1;
+        let cells = self.cells.num_cells();
+        self.cell_mean_displacement.resize(cells, [0.0; D]);
+        self.cell_spread.resize(cells, 0.0);
+        self.checkpoint.resize(n, [0.0; D]);
+        self.checkpoint_margin = 0.0;
         Ok(())
     }
 
     /// Whether the list may have missed a pair closer than the cut-off.
     ///
-    /// Criterion: rebuild when max_i |x_i − x_i⁰| > skin/2, with x⁰ the positions of the last
-    /// build and minimum-image displacements on periodic axes. While every particle has moved at
-    /// most skin/2, two particles now closer than the cut-off were closer than
-    /// cutoff + skin at the last build (triangle inequality), so they are in the list. Also true
-    /// before the first build, when the particle count changed, and for non-finite positions
-    /// (so that [`update`](Self::update) reports them). Allocation-free, O(n).
-    pub fn needs_rebuild(&self, positions: &[[f64; D]]) -> bool {
+    /// A pair missing from the list was at least cutoff + skin apart at the last build (x⁰),
+    /// and with displacements d_i = x_i − x_i⁰ (minimum images on periodic axes) its distance
+    /// is now r_ij ≥ r⁰_ij − |d_i − d_j|; it is closer than the cut-off only if
+    /// |d_i − d_j| > skin. Two sufficient tests that no pair is, the cheap one first:
+    ///
+    /// 1. Verlet's: max_i |d_i| ≤ skin/2 (then |d_i − d_j| ≤ skin for every pair).
+    /// 2. Relative: particles that move together do not approach each other. A pair now
+    ///    closer than the cut-off was closer than ρ = cutoff + 2 max|d| at the build, so its
+    ///    build cells (of the list's cell grid) are at most k_a = ⌊ρ/w_a⌋ + 1 cells apart on
+    ///    each axis a of cell width w_a. With the mean displacement m_c of the particles of
+    ///    cell c and S = max_c max_{i∈c} |d_i − m_c|, the triangle inequality gives
+    ///    |d_i − d_j| ≤ 2S + |m_c − m_c'| for i in c and j in c', so
+    ///    2S + max |m_c − m_c'| ≤ skin over the cell pairs within k suffices (k_a up to
+    ///    [`RELATIVE_MAX_REACH`]; beyond, the test says rebuild). Its positions and the skin
+    ///    it left, skin − bound, are kept: a further move by at most δ changes every
+    ///    |d_i − d_j| by at most 2δ, so until 2δ reaches that margin (or ρ outgrows the k
+    ///    cells) the list is complete without repeating the test.
+    ///
+    /// On the kinematics of the Taylor–Green vortex at 100² with the SPH benchmark's list
+    /// (support 3Δx, skin a quarter of it, dt = 0.05Δx) the list is built 14 times instead of
+    /// 38 in 300 steps (`the_relative_test_rebuilds_a_vortex_list_less_often`, pinned); in the
+    /// leapfrog run of `benches/sph_taylor_green.rs` once instead of 5 times in its 40 timed
+    /// steps. Which extra rows a list holds does not change SPH's results (pairs beyond the
+    /// support are skipped exactly, and rows are sorted: `scheme/sph/pair.rs`), so neither
+    /// does when it is rebuilt.
+    ///
+    /// Also true before the first build, when the particle count changed, and for non-finite
+    /// positions (so that [`update`](Self::update) reports them). Allocation-free (the cell
+    /// buffers are sized by each build); O(n) for test 1 and the checkpoint,
+    /// O(n + cells·∏(2k_a + 1)/2) when test 2 runs in full.
+    pub fn needs_rebuild(&mut self, positions: &[[f64; D]]) -> bool {
         if self.builds == 0 || positions.len() != self.reference_positions.len() {
             return true;
         }
-        let limit_squared = 0.25 * self.skin * self.skin;
-        let domain = self.cells.domain();
-        positions
-            .iter()
-            .zip(&self.reference_positions)
-            .any(|(now, then)| {
-                let moved_squared = norm_squared(&domain.displacement(now, then));
-                moved_squared.is_nan() || moved_squared > limit_squared
-            })
+        let domain = *self.cells.domain();
+        let with_checkpoint = self.checkpoint_margin > 0.0;
+        let mut moved_squared = 0.0f64;
+        let mut since_checkpoint_squared = 0.0f64;
+        for (i, (now, then)) in positions.iter().zip(&self.reference_positions).enumerate() {
+            let moved = norm_squared(&domain.displacement(now, then));
+            if moved.is_nan() {
+                return true;
+            }
+            moved_squared = moved_squared.max(moved);
+            if with_checkpoint {
+                let since = norm_squared(&domain.displacement(now, &self.checkpoint[i]));
+                since_checkpoint_squared = since_checkpoint_squared.max(since);
+            }
+        }
+        if moved_squared <= 0.25 * self.skin * self.skin {
+            return false;
+        }
+        if !self.relative_test {
+            return true;
+        }
+        let since_checkpoint = since_checkpoint_squared.sqrt();
+        if with_checkpoint
+            && 2.0 * since_checkpoint < self.checkpoint_margin
+            && self.cutoff + 2.0 * (self.checkpoint_moved + since_checkpoint)
+                < self.checkpoint_cover
+        {
+            return false;
+        }
+        !self.relative_test(positions, moved_squared.sqrt())
+    }
+
+    /// Test 2 of [`needs_rebuild`](Self::needs_rebuild) for the largest displacement
+    /// `moved`: whether 2S + max |m_c − m_c'| ≤ skin; if so, `positions` become the
+    /// checkpoint.
+    fn relative_test(&mut self, positions: &[[f64; D]], moved: f64) -> bool {
+        self.checkpoint_margin = 0.0;
+        let reach_radius = self.cutoff + 2.0 * moved;
+        let widths = self.cells.cell_widths();
+        let mut reach = [0isize; D];
+        let mut cover = f64::INFINITY;
+        for (axis, width) in widths.into_iter().enumerate() {
+            // The margin covers the rounding of the cell coordinates (`cell_list.rs`).
+            let cells = (reach_radius * RELATIVE_WIDTH_MARGIN / width).floor() + 1.0;
+            if cells.is_nan() || cells > RELATIVE_MAX_REACH as f64 {
+                return false;
+            }
+            reach[axis] = cells as isize;
+            cover = cover.min(cells * width / RELATIVE_WIDTH_MARGIN);
+        }
+        let domain = *self.cells.domain();
+        let mut spread = 0.0f64;
+        for cell in 0..self.cells.num_cells() {
+            let members = self.cells.particles_in_cell(cell);
+            // An empty cell holds neither end of a pair; its spread marks it.
+            self.cell_spread[cell] = -1.0;
+            if members.is_empty() {
+                continue;
+            }
+            let displacement = |j: u32| {
+                let j = j as usize;
+                domain.displacement(&positions[j], &self.reference_positions[j])
+            };
+            let mut mean = [0.0; D];
+            for &j in members {
+                let d = displacement(j);
+                for (m, d) in mean.iter_mut().zip(d) {
+                    *m += d;
+                }
+            }
+            let count = members.len() as f64;
+            mean = mean.map(|m| m / count);
+            let mut cell_spread = 0.0f64;
+            for &j in members {
+                let d = displacement(j);
+                let deviation: [f64; D] = std::array::from_fn(|a| d[a] - mean[a]);
+                cell_spread = cell_spread.max(norm_squared(&deviation));
+            }
+            self.cell_mean_displacement[cell] = mean;
+            self.cell_spread[cell] = cell_spread.sqrt();
+            spread = spread.max(self.cell_spread[cell]);
+        }
+        let step = self.largest_mean_difference(reach);
+        let bound = 2.0 * spread + step;
+        if bound.is_nan() || bound > self.skin {
+            return false;
+        }
+        self.checkpoint.copy_from_slice(positions);
+        self.checkpoint_margin = self.skin - bound;
+        self.checkpoint_moved = moved;
+        self.checkpoint_cover = cover;
+        true
+    }
+
+    /// max |m_c − m_c'| over the pairs of non-empty cells at most `reach[a]` cells apart on
+    /// every axis a (cyclically on periodic axes), each pair once: the offsets o of one half
+    /// of the stencil (the last non-zero component positive), since c' = c + o and c = c' − o
+    /// give the same pair.
+    fn largest_mean_difference(&self, reach: [isize; D]) -> f64 {
+        let per_axis = self.cells.cells_per_axis().map(|n| n as isize);
+        let periodic = *self.cells.domain().periodic();
+        let mut largest = 0.0f64;
+        for cell in 0..self.cells.num_cells() {
+            if self.cell_spread[cell] < 0.0 {
+                continue;
+            }
+            let mean = self.cell_mean_displacement[cell];
+            let mut coordinates = [0isize; D];
+            let mut rest = cell as isize;
+            for (c, n) in coordinates.iter_mut().zip(per_axis) {
+                *c = rest % n;
+                rest /= n;
+            }
+            let mut offset = reach.map(|k| -k);
+            'offsets: loop {
+                let upper_half = offset
+                    .iter()
+                    .rev()
+                    .find(|&&o| o != 0)
+                    .is_some_and(|&o| o > 0);
+                if upper_half {
+                    let mut other = 0isize;
+                    let mut inside = true;
+                    for axis in (0..D).rev() {
+                        let n = per_axis[axis];
+                        let mut c = coordinates[axis] + offset[axis];
+                        if periodic[axis] {
+                            c = c.rem_euclid(n);
+                        } else if !(0..n).contains(&c) {
+                            inside = false;
+                        }
+                        other = other * n + c;
+                    }
+                    let other = other as usize;
+                    if inside && self.cell_spread[other] >= 0.0 {
+                        let theirs = &self.cell_mean_displacement[other];
+                        let difference: [f64; D] = std::array::from_fn(|a| mean[a] - theirs[a]);
+                        largest = largest.max(norm_squared(&difference));
+                    }
+                }
+                for axis in 0..D {
+                    offset[axis] += 1;
+                    if offset[axis] <= reach[axis] {
+                        continue 'offsets;
+                    }
+                    offset[axis] = -reach[axis];
+                }
+                break;
+            }
+        }
+        largest.sqrt()
+    }
+
+    /// Turns test 2 of [`needs_rebuild`](Self::needs_rebuild) on or off (Verlet's test
+    /// alone), e.g. to compare the number of builds. The rows do not depend on it.
+    pub fn set_relative_test(&mut self, on: bool) {
+        self.relative_test = on;
+        self.checkpoint_margin = 0.0;
     }
 
     /// Rebuilds only if [`needs_rebuild`](Self::needs_rebuild); returns whether it did.
@@ -737,6 +944,158 @@ mod tests {
         }
     }
 
+    proptest! {
+        // 80 steps of an all-pairs check each: fewer cases than the tests above.
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// The relative test's guarantee: under a smooth motion with noise, whenever it keeps
+        /// the list, the list holds every pair now closer than the cut-off.
+        #[test]
+        fn relative_test_keeps_the_list_complete(
+            seed in any::<u64>(),
+            amplitude in 0.2..2.0f64,
+            noise in 0.0..0.3f64,
+        ) {
+            let domain = Domain::new([0.0; 2], [1.0; 2], [true, false]).unwrap();
+            let mut positions = perturbed_lattice(18, seed);
+            let cutoff = 3.0 / 18.0 * 0.9;
+            let mut list = NeighborList::new(domain, cutoff, 0.3 * cutoff).unwrap();
+            list.update(&positions).unwrap();
+            let mut rng = Lcg(seed ^ 0x5eed);
+            let dt = 0.1 / 18.0;
+            for _ in 0..80 {
+                for p in positions.iter_mut() {
+                    let v = vortex(p);
+                    let jitter = [noise * (rng.next() - 0.5), noise * (rng.next() - 0.5)];
+                    *p = [
+                        p[0] + dt * (amplitude * v[0] + jitter[0]),
+                        p[1] + dt * (amplitude * v[1] + jitter[1]),
+                    ];
+                }
+                let rebuilt = list.update_if_needed(&positions).unwrap();
+                if rebuilt {
+                    continue;
+                }
+                let truth = all_pairs(&positions, &domain, cutoff);
+                for (i, row) in truth.iter().enumerate() {
+                    for j in row {
+                        prop_assert!(
+                            list.neighbors_of(i).binary_search(j).is_ok(),
+                            "pair ({}, {}) lost", i, j
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every pair closer than `cutoff` at `positions` is in `list`.
+    fn assert_complete<const D: usize>(
+        list: &NeighborList<D>,
+        positions: &[[f64; D]],
+        domain: &Domain<D>,
+        cutoff: f64,
+    ) {
+        for (i, row) in all_pairs(positions, domain, cutoff).iter().enumerate() {
+            for j in row {
+                assert!(
+                    list.neighbors_of(i).binary_search(j).is_ok(),
+                    "pair ({i}, {j}) lost"
+                );
+            }
+        }
+    }
+
+    /// A lattice of `side`² particles in the unit square, each moved by up to a tenth of the
+    /// spacing.
+    fn perturbed_lattice(side: usize, seed: u64) -> Vec<[f64; 2]> {
+        let mut rng = Lcg(seed);
+        let spacing = 1.0 / side as f64;
+        (0..side * side)
+            .map(|k| {
+                let (a, b) = ((k % side) as f64, (k / side) as f64);
+                [
+                    (a + 0.5 + 0.2 * (rng.next() - 0.5)) * spacing,
+                    (b + 0.5 + 0.2 * (rng.next() - 0.5)) * spacing,
+                ]
+            })
+            .collect()
+    }
+
+    /// The Taylor–Green velocity field (amplitude 1) at x.
+    fn vortex(x: &[f64; 2]) -> [f64; 2] {
+        use std::f64::consts::TAU;
+        [
+            (TAU * x[0]).sin() * (TAU * x[1]).cos(),
+            -(TAU * x[0]).cos() * (TAU * x[1]).sin(),
+        ]
+    }
+
+    /// A uniform translation changes no distance: the relative test keeps the list however
+    /// far (within its reach) the particles go, where Verlet's test alone rebuilds at skin/2.
+    #[test]
+    fn a_translation_needs_no_rebuild_beyond_half_the_skin() {
+        let domain = Domain::new([0.0; 2], [1.0; 2], [true; 2]).unwrap();
+        let positions = perturbed_lattice(40, 3);
+        let (cutoff, skin) = (0.075, 0.01875);
+        let mut list = NeighborList::new(domain, cutoff, skin).unwrap();
+        list.update(&positions).unwrap();
+        let shifted: Vec<[f64; 2]> = positions
+            .iter()
+            .map(|p| [p[0] + 0.02, p[1] - 0.01])
+            .collect();
+        assert!(!list.update_if_needed(&shifted).unwrap());
+        assert_complete(&list, &shifted, &domain, cutoff);
+        list.set_relative_test(false);
+        assert!(
+            list.needs_rebuild(&shifted),
+            "moved 0.022 > skin/2 = 0.0094"
+        );
+        // One particle moving against the others by more than the skin is caught.
+        list.set_relative_test(true);
+        let mut apart = shifted.clone();
+        apart[500][0] += 1.01 * skin;
+        assert!(list.needs_rebuild(&apart));
+    }
+
+    /// On a Taylor–Green vortex sampled like the SPH benchmark (100², support 3Δx, skin a
+    /// quarter of it), stepped with the SPH step dt = 0.05 Δx at U = 1 for 300 steps: the
+    /// list is complete at every tenth step with either test (against a fresh build), and
+    /// the relative test rebuilds 2.7× less often (38 and 14 builds, pinned).
+    #[test]
+    fn the_relative_test_rebuilds_a_vortex_list_less_often() {
+        let domain = Domain::new([0.0; 2], [1.0; 2], [true; 2]).unwrap();
+        let side = 100;
+        let start = perturbed_lattice(side, 11);
+        let cutoff = 3.0 / side as f64;
+        let skin = 0.25 * cutoff;
+        let dt = 0.05 / side as f64;
+        let mut builds = [0; 2];
+        for (slot, relative) in [false, true].into_iter().enumerate() {
+            let mut list = NeighborList::new(domain, cutoff, skin).unwrap();
+            list.set_relative_test(relative);
+            let mut positions = start.clone();
+            list.update(&positions).unwrap();
+            for step in 0..300 {
+                for p in positions.iter_mut() {
+                    let v = vortex(p);
+                    *p = [p[0] + dt * v[0], p[1] + dt * v[1]];
+                }
+                list.update_if_needed(&positions).unwrap();
+                if step % 10 == 9 {
+                    let fresh = NeighborList::build(&positions, domain, cutoff).unwrap();
+                    for i in 0..positions.len() {
+                        for j in fresh.neighbors_of(i) {
+                            assert!(list.neighbors_of(i).binary_search(j).is_ok());
+                        }
+                    }
+                }
+            }
+            builds[slot] = list.builds();
+        }
+        assert_eq!(builds, [38, 14], "Verlet only, relative");
+    }
+
     /// On 2 and 3 threads the rows are scattered by 2 and 3 stripes of 24 blocks (one each
     /// on one thread): the same list, and the all-pairs rows with consistent mirrors.
     #[test]
@@ -832,10 +1191,13 @@ mod tests {
     }
 
     #[test]
-    fn skin_criterion_triggers_beyond_half_the_skin() {
+    fn verlet_criterion_triggers_beyond_half_the_skin() {
         let domain = Domain::new([0.0; 2], [1.0; 2], [true; 2]).unwrap();
         let positions = random_positions(200, &domain, 5);
         let mut list = NeighborList::new(domain, 0.1, 0.02).unwrap();
+        // One particle moving alone: the relative test would keep the list up to a move of
+        // the whole skin (`a_translation_needs_no_rebuild_beyond_half_the_skin`).
+        list.set_relative_test(false);
         assert!(list.needs_rebuild(&positions), "unbuilt list");
         assert!(list.update_if_needed(&positions).unwrap());
         assert_eq!(list.builds(), 1);

@@ -41,10 +41,12 @@
 //!
 //! # Neighbours
 //! One [`NeighborList`] with a Verlet skin and interaction radius support·max_i h_i. The right-
-//! hand side first checks (O(n), allocation-free) whether the list is still complete for the
-//! positions it is given — every particle within skin/2 of where the list was built, which by
-//! the triangle inequality guarantees every pair closer than the radius is listed — and only
-//! rebuilds otherwise. Integrator stages therefore always use a complete list, and the result
+//! hand side first checks (O(n + cells), allocation-free) whether the list is still complete
+//! for the positions it is given — every particle within skin/2 of where the list was built,
+//! or, past that, no two particles moved apart or together by more than the skin (a bound
+//! from the mean displacements of the list's cells, [`NeighborList::needs_rebuild`]); either
+//! guarantees by the triangle inequality that every pair closer than the radius is listed —
+//! and only rebuilds otherwise. Integrator stages therefore always use a complete list, and the result
 //! does not depend on when the list was built (pairs beyond the support are skipped exactly).
 //! [`after_step`](SemiDiscreteSystem::after_step) reports `sparsity_changed` whenever the list
 //! was rebuilt since the last report, so diffsol solvers are rebuilt with the new pattern.
@@ -172,6 +174,9 @@ pub struct SphScheme<const D: usize> {
     symmetric: symmetric::SymmetricPairs<D>,
     /// Whether the rates pass may evaluate each pair once ([`Self::set_symmetric_pairs`]).
     symmetric_enabled: bool,
+    /// Whether the neighbour list runs its relative-displacement test
+    /// ([`NeighborList::needs_rebuild`]; default true).
+    relative_neighbor_test: bool,
     scratch: Vec<f64>,
     /// The box-volume ratio s of the last evaluation with s free, and the value s is held at
     /// while the couplings outside the sparsity pattern are frozen (`volume_constraint.rs`).
@@ -273,6 +278,7 @@ impl<const D: usize> SphScheme<D> {
             pair_scales: Vec::new(),
             symmetric: Default::default(),
             symmetric_enabled: true,
+            relative_neighbor_test: true,
             scratch: vec![0.0; layout.len()],
             rates_evaluated: false,
             post_step_shift: Default::default(),
@@ -360,6 +366,16 @@ impl<const D: usize> SphScheme<D> {
     /// and `benches/sph_taylor_green.rs`).
     pub fn set_symmetric_pairs(&mut self, enabled: bool) {
         self.symmetric_enabled = enabled;
+    }
+
+    /// Sets whether the neighbour list may keep its rows past Verlet's skin/2 by its
+    /// relative-displacement test ([`NeighborList::needs_rebuild`]; the default), or rebuilds
+    /// at skin/2. The results do not depend on it, only the number of list builds (and of
+    /// implicit solver rebuilds); the switch is for comparing them
+    /// (`benches/sph_taylor_green.rs`).
+    pub fn set_relative_neighbor_test(&mut self, enabled: bool) {
+        self.relative_neighbor_test = enabled;
+        self.neighbors.set_relative_test(enabled);
     }
 
     /// Whether the right-hand side evaluates each pair once: the configuration allows it
@@ -451,6 +467,7 @@ impl<const D: usize> SphScheme<D> {
 
     fn replace_list_at(&mut self, cutoff: f64, positions: &[[f64; D]]) -> Result<(), SphError> {
         let mut list = NeighborList::new(self.domain, cutoff, self.config.skin_fraction * cutoff)?;
+        list.set_relative_test(self.relative_neighbor_test);
         list.update(positions)?;
         self.builds_of_replaced_lists += self.neighbors.builds();
         self.neighbors = list;

@@ -32,10 +32,11 @@
 //! times, with the same bits. The box was then too loaded for absolute figures (its second
 //! core mostly taken by the host: `neighbor_build` 4.2 ms on 2 threads against 4.4 ms on one;
 //! leapfrog 4.71 ms/step on 2 threads, 8.50 on one, and `leapfrog_verlet_skin` 5.65 and 6.07
-//! in the same run, i.e. noise larger than the effect). Measured instead with the two builds
-//! side by side, one thread each, pinned one per core (`taskset`), so that both see the same
-//! load, over 900 leapfrog steps from t = 0 (44 list builds against 95; a temporary timing
-//! example, not kept): step time new/old 0.82–1.23 over ten pairs, median 0.93.
+//! in the same run, i.e. noise larger than the effect). Measured instead with both modes
+//! side by side, one thread each, pinned one per core so that both see the same load
+//! (`examples/taylor_green_list_rebuilds.rs`, 900 leapfrog steps from t = 0, 44 list builds
+//! against 95, the same Σ|v|²): step time relative/Verlet 0.89–0.99 over six pairs (cores
+//! swapped in every other), median 0.92.
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the

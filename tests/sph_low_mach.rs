@@ -21,7 +21,9 @@ use std::path::Path;
 
 use pmol::exact::taylor_green::TaylorGreenVortex;
 use pmol::scene::Scene;
-use pmol_integrators::{run, Method, RunConfig, RunStatistics, SparsityPattern, StepControl};
+use pmol_integrators::{
+    run, Method, RunConfig, RunStatistics, SemiDiscreteSystem, SparsityPattern, StepControl,
+};
 
 const SCENE: &str = include_str!("../scenes/taylor_green_sph.toml");
 
@@ -522,4 +524,48 @@ fn analytic_jacobian_omission_with_every_term_on() {
         assert_pinned(&format!("J v omission, {name}"), value, pinned);
     }
     assert!(velocity_rows < 1e-3, "{velocity_rows:.3e}");
+}
+
+/// The truncated Jacobian pattern is drawn at the positions of its last change, and the
+/// neighbour list's relative test may keep the list for longer than that drawing stays
+/// close: once an integrator has asked for the pattern, `after_step` reports a change when a
+/// particle has moved half the skin from there, even without a list build (a uniform
+/// translation, which needs none); before, it does not look.
+#[test]
+fn the_jacobian_pattern_is_redrawn_at_half_the_skin_without_a_list_build() {
+    let sets = [
+        "scheme.resolution=16".to_string(),
+        format!("scheme.smoothing_length.fixed={}", 1.0 / 16.0),
+    ];
+    let scene =
+        Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), SCENE, &sets).unwrap();
+    let mut scheme = pmol::scheme::sph::build_scheme::<2>(&scene).unwrap();
+    let mut x = scheme.initial_state();
+    let skin = scheme.neighbor_list().skin();
+    // Moves every particle by `by` skins along each axis; whether the pattern changed.
+    let moved_by = |scheme: &mut pmol::scheme::sph::SphScheme<2>, x: &mut [f64], by: f64| {
+        for c in &mut x[..2 * 16 * 16] {
+            *c += by * skin;
+        }
+        scheme.after_step(0.0, 0.0, x).unwrap().sparsity_changed
+    };
+    let builds = scheme.total_builds();
+    assert!(!moved_by(&mut scheme, &mut x, 0.3));
+    // 0.6 skin along each axis: 0.85 skin in all, beyond Verlet's skin/2, kept by the
+    // relative test.
+    assert!(!moved_by(&mut scheme, &mut x, 0.3), "no pattern asked for");
+    assert!(scheme.sparsity().is_some());
+    assert!(
+        moved_by(&mut scheme, &mut x, 0.3),
+        "0.9 skin per axis from the drawing"
+    );
+    assert!(
+        !moved_by(&mut scheme, &mut x, 0.1),
+        "redrawn at the last report"
+    );
+    assert_eq!(
+        scheme.total_builds(),
+        builds,
+        "a translation needs no list build"
+    );
 }

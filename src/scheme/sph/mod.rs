@@ -49,7 +49,9 @@
 //! and only rebuilds otherwise. Integrator stages therefore always use a complete list, and the result
 //! does not depend on when the list was built (pairs beyond the support are skipped exactly).
 //! [`after_step`](SemiDiscreteSystem::after_step) reports `sparsity_changed` whenever the list
-//! was rebuilt since the last report, so diffsol solvers are rebuilt with the new pattern.
+//! was rebuilt since the last report, and, once an integrator has asked for the pattern, when
+//! a particle has moved half the skin from where the truncated pattern of the analytic
+//! Jacobian was drawn (`sparsity.rs`), so diffsol solvers are rebuilt with the new pattern.
 //!
 //! # Smoothing length
 //! Fixed, or h_i = η (m/ρ_i)^{1/d}. Variable h is *lagged*: it is held constant during a step
@@ -189,9 +191,32 @@ pub struct SphScheme<const D: usize> {
     rates_evaluated: bool,
     effect_counts: Vec<(String, u64)>,
     initial: Vec<f64>,
-    /// The positions at the last neighbour-list build reported to the integrator, where the
+    /// The positions at the last pattern change reported to the integrator, where the
     /// truncated Jacobian pattern of the analytic Jacobian is drawn (`sparsity.rs`).
     pattern_positions: Vec<[f64; D]>,
+    /// Whether an integrator has asked for the Jacobian pattern (`sparsity`): only then does
+    /// `after_step` watch how far the particles moved from `pattern_positions`.
+    pattern_requested: QueryFlag,
+}
+
+/// A flag that a `&self` query sets (the `sparsity` of an integrator) and a clone keeps.
+#[derive(Debug, Default)]
+struct QueryFlag(std::sync::atomic::AtomicBool);
+
+impl QueryFlag {
+    fn set(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    fn get(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl Clone for QueryFlag {
+    fn clone(&self) -> Self {
+        Self(std::sync::atomic::AtomicBool::new(self.get()))
+    }
 }
 
 pub type Sph1 = SphScheme<1>;
@@ -287,6 +312,7 @@ impl<const D: usize> SphScheme<D> {
             effect_counts: EFFECT_NAMES.iter().map(|s| (s.to_string(), 0)).collect(),
             initial: Vec::new(),
             pattern_positions: Vec::new(),
+            pattern_requested: QueryFlag::default(),
             particles,
         };
         scheme.replace_list()?;
@@ -780,7 +806,8 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
     /// u < 0 of the state (naming particle, position and time); applies post-step particle
     /// shifting when due (`shifting.rs`, then `state_modified`); updates a variable h; rebuilds
     /// the neighbour list if due and reports `sparsity_changed` when it was rebuilt since the
-    /// last report (also by a right-hand side).
+    /// last report (also by a right-hand side) or the Jacobian pattern is due to be redrawn
+    /// (module documentation).
     fn after_step(&mut self, t: f64, dt: f64, x: &mut [f64]) -> Result<AfterStep, SystemError> {
         let mut after = AfterStep::default();
         for i in 0..self.moving {
@@ -855,7 +882,24 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
             .update_if_needed(positions)
             .map_err(|e| SystemError(format!("neighbour search at t = {t:.6e}: {e}")))?;
         let builds = self.total_builds();
-        after.sparsity_changed = builds != self.reported_builds;
+        // The truncated pattern of the analytic Jacobian is drawn at `pattern_positions`, so
+        // it is redrawn when a particle has moved half the skin from there (Verlet's test), as
+        // when every list build came at that test: the list's relative test keeps the rows
+        // complete for longer, while the pattern's pairs drift by up to the whole skin (at
+        // 25², Ma = 0.003, t = 0.1, with the pattern redrawn only at list builds BDF took 298
+        // steps and 278 LUs against 134 and 92, `taylor_green_low_mach`).
+        let pattern_moved =
+            self.pattern_requested.get() && self.pattern_positions.len() == positions.len() && {
+                let limit_squared = 0.25 * self.neighbors.skin() * self.neighbors.skin();
+                positions
+                    .iter()
+                    .zip(&self.pattern_positions)
+                    .any(|(now, then)| {
+                        let d = self.domain.displacement(now, then);
+                        crate::euler::dot(&d, &d) > limit_squared
+                    })
+            };
+        after.sparsity_changed = builds != self.reported_builds || pattern_moved;
         self.reported_builds = builds;
         if after.sparsity_changed {
             self.pattern_positions.clear();

@@ -17,7 +17,8 @@
 //! # The truncated pattern of the analytic Jacobian
 //! When the analytic Jacobian covers the configuration (`jacobian.rs`), the pattern holds only
 //! the pairs closer than [`ANALYTIC_PATTERN_RADIUS`] × the support radius at the positions of
-//! the last reported list build, instead of every listed pair (support + skin): the analytic
+//! the last reported pattern change (a list build, or a move of half the skin since the last
+//! change: `after_step`), instead of every listed pair (support + skin): the analytic
 //! fill computes the entries of the pattern it is given and drops the others, so a pattern
 //! smaller than the true dependences makes J inexact, not wrong (the coloured assembly would
 //! mix columns). The sparse LU is what a smaller pattern buys: faer's LU orders columns for
@@ -40,6 +41,7 @@ pub const ANALYTIC_PATTERN_RADIUS: f64 = 2.0 / 3.0;
 
 impl<const D: usize> SphScheme<D> {
     pub(super) fn sparsity_pattern(&self) -> Result<SparsityPattern, PatternError> {
+        self.pattern_requested.set();
         let truncated = self.analytic_jacobian_gap().is_none()
             && self.pattern_positions.len() == self.layout.particles;
         let reach = ANALYTIC_PATTERN_RADIUS

@@ -12,6 +12,7 @@
 //! | `leapfrog` (no shifting) | 1 | −0.30 at 50² |
 //! | `leapfrog_gather` (the same, every pair formed from both sides; also in 3D) | 1 | the same to round-off |
 //! | `leapfrog_verlet_skin` (the same, the list rebuilt at Verlet's skin/2: no relative-displacement test, `NeighborList::needs_rebuild`) | 1 | the same bits |
+//! | `leapfrog_skin_0_15` (the same with `scheme.neighbor_skin = 0.15` instead of 0.25: fewer entries, more builds) | 1 | the same bits |
 //!
 //! Without shifting the rates pass forms each pair once (`src/scheme/sph/symmetric.rs`); the
 //! `leapfrog_gather` case turns that off (`SphScheme::set_symmetric_pairs`), so the ratio of
@@ -37,6 +38,29 @@
 //! (`examples/taylor_green_list_rebuilds.rs`, 900 leapfrog steps from t = 0, 44 list builds
 //! against 95, the same Σ|v|²): step time relative/Verlet 0.89–0.99 over six pairs (cores
 //! swapped in every other), median 0.92.
+//!
+//! Session 12 ran the per-step checks around the right-hand side in parallel chunks
+//! (`src/parallel.rs`: the list's rebuild tests, the stable step, `after_step`'s state checks,
+//! the volume constraint's rescaling), which had kept the second core waiting: on 2 threads
+//! the main thread alone took 10.9 % of a whole run's samples, 4.2 % after (`perf record` of
+//! `sph_taylor_green_accuracy -- 100 leapfrog`). Whole runs, old and new build alternated: new/old
+//! 0.82–0.98, median 0.94 over eight pairs. It also added `scheme.neighbor_skin` and the
+//! `leapfrog_skin_0_15` case (360 000 instead of 440 000 entries). The quietest run of this
+//! bench then (`cargo bench --bench sph_taylor_green -- zz_none`, the printed timings without
+//! criterion's): leapfrog 2.58 ms/step on 2 threads (3.87e6 particle-steps/s, 12.9× PySPH),
+//! 4.92 on one (2-thread/1-thread 1.90); skin 0.15: 2.48 and 4.48 ms (13.4×, 7.4×).
+//!
+//! These 40 steps start from the lattice. Over a whole run the step gets slower as the vortex
+//! mixes the particles in memory (one thread: 5.0 ms/step around t = 0.1, 5.9 around t = 0.5,
+//! with 440–465 thousand entries throughout), so the figure to hold against PySPH's, which is
+//! a whole run, is that of `sph_taylor_green_accuracy -- 100 leapfrog` (1000 steps to t = 0.5,
+//! CFL control, list builds and checks included; KE error −0.166 against PySPH's −0.872): on
+//! 2 threads 3.19–4.10 s over twelve runs of the session-12 build (up to 5.2 s in a loaded
+//! spell, where the CPU time rose as much), median about 3.5 s (2.9e6 particle-steps/s,
+//! 9.5×), 3.19 s (10.5×) in the quietest; with `scheme.neighbor_skin=0.15` (its last
+//! argument) 3.16–3.20 s in the quiet runs (10.5×), 0.87–0.98 of the default skin's time in
+//! five alternated pairs (median 0.94). A cell-order renumbering of the particles would remove the
+//! slow-down from mixing; it is not done (it changes the bits whenever it renumbers).
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the
@@ -252,14 +276,15 @@ fn bench_case<const D: usize, S: ExplicitStepper + Send>(
 const SCENE_SHIFTING_LINE: &str = "particle_shifting = 0.5\n";
 
 /// The Taylor–Green scene at `resolution`² with `shifting_line` in place of the scene's
-/// `particle_shifting` line.
-fn taylor_green_scene(resolution: usize, shifting_line: &str) -> Scene {
+/// `particle_shifting` line, and the overrides `extra`.
+fn taylor_green_scene(resolution: usize, shifting_line: &str, extra: &[&str]) -> Scene {
     assert!(TAYLOR_GREEN.contains(SCENE_SHIFTING_LINE));
     let text = TAYLOR_GREEN.replace(SCENE_SHIFTING_LINE, shifting_line);
-    let sets = vec![
+    let mut sets = vec![
         format!("scheme.resolution={resolution}"),
         format!("scheme.smoothing_length.fixed={}", 1.0 / resolution as f64),
     ];
+    sets.extend(extra.iter().map(|s| s.to_string()));
     Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), &text, &sets).unwrap()
 }
 
@@ -272,7 +297,7 @@ fn leapfrog_for<const D: usize>(scene: &Scene) -> Leapfrog {
 const POST_STEP: &str = "particle_shifting = { velocity = 0.5, mode = \"post_step\" }\n";
 
 fn taylor_green_2d(c: &mut Criterion) {
-    let scene = taylor_green_scene(100, SCENE_SHIFTING_LINE);
+    let scene = taylor_green_scene(100, SCENE_SHIFTING_LINE, &[]);
     bench_case::<2, _>(
         c,
         "sph_2d_taylor_green_100x100_rk4",
@@ -295,7 +320,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         true,
         true,
     );
-    let scene = taylor_green_scene(100, POST_STEP);
+    let scene = taylor_green_scene(100, POST_STEP, &[]);
     bench_case::<2, _>(
         c,
         "sph_2d_taylor_green_100x100_leapfrog_post_step",
@@ -307,7 +332,7 @@ fn taylor_green_2d(c: &mut Criterion) {
         true,
         true,
     );
-    let scene = taylor_green_scene(100, "");
+    let scene = taylor_green_scene(100, "", &[]);
     assert!(scene.scheme_options.particle_shifting.is_none());
     bench_case::<2, _>(
         c,
@@ -325,6 +350,20 @@ fn taylor_green_2d(c: &mut Criterion) {
         "sph_2d_taylor_green_100x100_leapfrog",
         &scene,
         leapfrog_for::<2>(&scene),
+        1,
+        40,
+        true,
+        true,
+        true,
+    );
+    // The same with a thinner skin (`scheme.neighbor_skin`, 0.15 of the interaction radius
+    // instead of 0.25): fewer list entries to scan, more builds.
+    let thin_skin = taylor_green_scene(100, "", &["scheme.neighbor_skin=0.15"]);
+    bench_case::<2, _>(
+        c,
+        "sph_2d_taylor_green_100x100_leapfrog_skin_0_15",
+        &thin_skin,
+        leapfrog_for::<2>(&thin_skin),
         1,
         40,
         true,
@@ -419,7 +458,7 @@ fn box_3d(c: &mut Criterion) {
 /// and skin, on 1 and 2 threads: the least of five batches of five builds is printed, then
 /// criterion times one build. The list is rebuilt every ~8 leapfrog steps on this case.
 fn neighbor_build(c: &mut Criterion) {
-    let scene = taylor_green_scene(100, "");
+    let scene = taylor_green_scene(100, "", &[]);
     let scheme = build_scheme::<2>(&scene).unwrap();
     let x = scheme.initial_state();
     let (positions, _) = x[..scheme.moving() * 2].as_chunks::<2>();

@@ -11,6 +11,7 @@ pub mod kernel;
 pub mod neighbors;
 pub mod norms;
 pub mod output;
+pub mod parallel;
 pub mod reconstruction;
 pub mod scene;
 pub mod scheme;

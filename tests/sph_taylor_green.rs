@@ -86,3 +86,46 @@ fn explicit_step_count_grows_like_one_over_mach() {
         "steps {coarse} at Ma = 0.1, {fine} at Ma = 0.01: slope {slope}"
     );
 }
+
+/// `scheme.neighbor_skin` changes the neighbour list (its entries and how often it is
+/// rebuilt), not the results: pairs beyond the support are skipped exactly and the rows are
+/// sorted, so the scene at 25² run to t = 0.1 under its own integrator ends in the same bits
+/// with the default skin (a quarter of the interaction radius) and with 0.1 of it, which
+/// holds fewer entries and is rebuilt more often. A negative skin is refused by name.
+#[test]
+fn the_neighbor_skin_changes_the_list_not_the_bits() {
+    let run_with = |skin: Option<&str>| {
+        let sets: Vec<String> = skin
+            .iter()
+            .map(|s| format!("scheme.neighbor_skin={s}"))
+            .chain(["t_end=0.1".to_string()])
+            .collect();
+        let scene = scene_at(25, &sets);
+        let mut scheme = pmol::scheme::sph::build_scheme::<2>(&scene).unwrap();
+        let mut x = scheme.initial_state();
+        let cfg = RunConfig::new(scene.method, scene.control, 0.0, scene.t_end);
+        run(&mut scheme, &mut x, &cfg, &mut ()).unwrap();
+        let entries = scheme.neighbor_list().neighbors().len();
+        (x, scheme.total_builds(), entries)
+    };
+    let (default_x, default_builds, default_entries) = run_with(None);
+    let (thin_x, thin_builds, thin_entries) = run_with(Some("0.1"));
+    assert!(
+        thin_builds > default_builds && thin_entries < default_entries,
+        "builds {thin_builds} against {default_builds}, entries {thin_entries} against \
+         {default_entries}"
+    );
+    assert!(default_x
+        .iter()
+        .zip(&thin_x)
+        .all(|(a, b)| a.to_bits() == b.to_bits()));
+    let refused = Scene::from_str_with(
+        Path::new("scenes/taylor_green_sph.toml"),
+        SCENE,
+        &["scheme.neighbor_skin=-0.1".to_string()],
+    )
+    .and_then(|scene| scene.build().map(|_| ()))
+    .unwrap_err()
+    .to_string();
+    assert!(refused.contains("scheme.neighbor_skin = -0.1"), "{refused}");
+}

@@ -19,6 +19,7 @@ mod cell_list;
 
 pub use cell_list::{CellList, MAX_CELLS, MAX_REACH};
 
+use crate::parallel::reduce_ranges;
 use rayon::prelude::*;
 use std::fmt;
 
@@ -241,6 +242,13 @@ const RELATIVE_WIDTH_MARGIN: f64 = 1.0 + 1e-6;
 /// Particles per sequential task in the parallel build: large enough to amortise rayon's
 /// scheduling, small enough to balance two cores on a few thousand particles.
 const PARTICLES_PER_TASK: usize = 256;
+
+/// Cells per sequential task of the relative test's means (a few particles each).
+const CELLS_PER_TASK: usize = 64;
+
+/// Cells per sequential task of the relative test's stencil (up to (2·4 + 1)²/2 neighbour
+/// cells each in 2D).
+const CELLS_PER_STENCIL_TASK: usize = 16;
 
 /// Neighbour list in CSR form: the neighbours of particle i are
 /// `neighbors[offsets[i]..offsets[i + 1]]`, sorted by index, excluding i itself. Both (i, j) and
@@ -522,18 +530,31 @@ impl<const D: usize> NeighborList<D> {
         }
         let domain = *self.cells.domain();
         let with_checkpoint = self.checkpoint_margin > 0.0;
-        let mut moved_squared = 0.0f64;
-        let mut since_checkpoint_squared = 0.0f64;
-        for (i, (now, then)) in positions.iter().zip(&self.reference_positions).enumerate() {
-            let moved = norm_squared(&domain.displacement(now, then));
-            if moved.is_nan() {
-                return true;
-            }
-            moved_squared = moved_squared.max(moved);
-            if with_checkpoint {
-                let since = norm_squared(&domain.displacement(now, &self.checkpoint[i]));
-                since_checkpoint_squared = since_checkpoint_squared.max(since);
-            }
+        let (reference, checkpoint) = (&self.reference_positions, &self.checkpoint);
+        // (max |d_i|², max |x_i − checkpoint_i|², a non-finite d_i): maxima, so the same
+        // on any number of threads (`parallel.rs`).
+        let (moved_squared, since_checkpoint_squared, not_finite) = reduce_ranges(
+            positions.len(),
+            PARTICLES_PER_TASK,
+            (0.0f64, 0.0f64, false),
+            |range| {
+                let mut largest = (0.0f64, 0.0f64, false);
+                for i in range {
+                    let moved = norm_squared(&domain.displacement(&positions[i], &reference[i]));
+                    largest.2 |= moved.is_nan();
+                    largest.0 = largest.0.max(moved);
+                    if with_checkpoint {
+                        let since =
+                            norm_squared(&domain.displacement(&positions[i], &checkpoint[i]));
+                        largest.1 = largest.1.max(since);
+                    }
+                }
+                largest
+            },
+            |a, b| (a.0.max(b.0), a.1.max(b.1), a.2 || b.2),
+        );
+        if not_finite {
+            return true;
         }
         if moved_squared <= 0.25 * self.skin * self.skin {
             return false;
@@ -571,37 +592,49 @@ impl<const D: usize> NeighborList<D> {
             cover = cover.min(cells * width / RELATIVE_WIDTH_MARGIN);
         }
         let domain = *self.cells.domain();
-        let mut spread = 0.0f64;
-        for cell in 0..self.cells.num_cells() {
-            let members = self.cells.particles_in_cell(cell);
-            // An empty cell holds neither end of a pair; its spread marks it.
-            self.cell_spread[cell] = -1.0;
-            if members.is_empty() {
-                continue;
-            }
-            let displacement = |j: u32| {
-                let j = j as usize;
-                domain.displacement(&positions[j], &self.reference_positions[j])
-            };
-            let mut mean = [0.0; D];
-            for &j in members {
-                let d = displacement(j);
-                for (m, d) in mean.iter_mut().zip(d) {
-                    *m += d;
+        let (cells, reference) = (&self.cells, &self.reference_positions);
+        // Per cell its mean displacement and spread (one writer each), and S, a maximum: the
+        // same on any number of threads.
+        let spread = self
+            .cell_mean_displacement
+            .par_chunks_mut(CELLS_PER_TASK)
+            .zip(self.cell_spread.par_chunks_mut(CELLS_PER_TASK))
+            .enumerate()
+            .map(|(task, (means, spreads))| {
+                let mut largest = 0.0f64;
+                for (k, (mean_out, spread_out)) in means.iter_mut().zip(spreads).enumerate() {
+                    let members = cells.particles_in_cell(task * CELLS_PER_TASK + k);
+                    // An empty cell holds neither end of a pair; its spread marks it.
+                    *spread_out = -1.0;
+                    if members.is_empty() {
+                        continue;
+                    }
+                    let displacement = |j: u32| {
+                        let j = j as usize;
+                        domain.displacement(&positions[j], &reference[j])
+                    };
+                    let mut mean = [0.0; D];
+                    for &j in members {
+                        let d = displacement(j);
+                        for (m, d) in mean.iter_mut().zip(d) {
+                            *m += d;
+                        }
+                    }
+                    let count = members.len() as f64;
+                    mean = mean.map(|m| m / count);
+                    let mut cell_spread = 0.0f64;
+                    for &j in members {
+                        let d = displacement(j);
+                        let deviation: [f64; D] = std::array::from_fn(|a| d[a] - mean[a]);
+                        cell_spread = cell_spread.max(norm_squared(&deviation));
+                    }
+                    *mean_out = mean;
+                    *spread_out = cell_spread.sqrt();
+                    largest = largest.max(*spread_out);
                 }
-            }
-            let count = members.len() as f64;
-            mean = mean.map(|m| m / count);
-            let mut cell_spread = 0.0f64;
-            for &j in members {
-                let d = displacement(j);
-                let deviation: [f64; D] = std::array::from_fn(|a| d[a] - mean[a]);
-                cell_spread = cell_spread.max(norm_squared(&deviation));
-            }
-            self.cell_mean_displacement[cell] = mean;
-            self.cell_spread[cell] = cell_spread.sqrt();
-            spread = spread.max(self.cell_spread[cell]);
-        }
+                largest
+            })
+            .reduce(|| 0.0, f64::max);
         let step = self.largest_mean_difference(reach);
         let bound = 2.0 * spread + step;
         if bound.is_nan() || bound > self.skin {
@@ -621,55 +654,66 @@ impl<const D: usize> NeighborList<D> {
     fn largest_mean_difference(&self, reach: [isize; D]) -> f64 {
         let per_axis = self.cells.cells_per_axis().map(|n| n as isize);
         let periodic = *self.cells.domain().periodic();
-        let mut largest = 0.0f64;
-        for cell in 0..self.cells.num_cells() {
-            if self.cell_spread[cell] < 0.0 {
-                continue;
-            }
-            let mean = self.cell_mean_displacement[cell];
-            let mut coordinates = [0isize; D];
-            let mut rest = cell as isize;
-            for (c, n) in coordinates.iter_mut().zip(per_axis) {
-                *c = rest % n;
-                rest /= n;
-            }
-            let mut offset = reach.map(|k| -k);
-            'offsets: loop {
-                let upper_half = offset
-                    .iter()
-                    .rev()
-                    .find(|&&o| o != 0)
-                    .is_some_and(|&o| o > 0);
-                if upper_half {
-                    let mut other = 0isize;
-                    let mut inside = true;
-                    for axis in (0..D).rev() {
-                        let n = per_axis[axis];
-                        let mut c = coordinates[axis] + offset[axis];
-                        if periodic[axis] {
-                            c = c.rem_euclid(n);
-                        } else if !(0..n).contains(&c) {
-                            inside = false;
+        // A maximum over cells: the same on any number of threads.
+        let largest_over = |cells: std::ops::Range<usize>| {
+            let mut largest = 0.0f64;
+            for cell in cells {
+                if self.cell_spread[cell] < 0.0 {
+                    continue;
+                }
+                let mean = self.cell_mean_displacement[cell];
+                let mut coordinates = [0isize; D];
+                let mut rest = cell as isize;
+                for (c, n) in coordinates.iter_mut().zip(per_axis) {
+                    *c = rest % n;
+                    rest /= n;
+                }
+                let mut offset = reach.map(|k| -k);
+                'offsets: loop {
+                    let upper_half = offset
+                        .iter()
+                        .rev()
+                        .find(|&&o| o != 0)
+                        .is_some_and(|&o| o > 0);
+                    if upper_half {
+                        let mut other = 0isize;
+                        let mut inside = true;
+                        for axis in (0..D).rev() {
+                            let n = per_axis[axis];
+                            let mut c = coordinates[axis] + offset[axis];
+                            if periodic[axis] {
+                                c = c.rem_euclid(n);
+                            } else if !(0..n).contains(&c) {
+                                inside = false;
+                            }
+                            other = other * n + c;
                         }
-                        other = other * n + c;
+                        let other = other as usize;
+                        if inside && self.cell_spread[other] >= 0.0 {
+                            let theirs = &self.cell_mean_displacement[other];
+                            let difference: [f64; D] = std::array::from_fn(|a| mean[a] - theirs[a]);
+                            largest = largest.max(norm_squared(&difference));
+                        }
                     }
-                    let other = other as usize;
-                    if inside && self.cell_spread[other] >= 0.0 {
-                        let theirs = &self.cell_mean_displacement[other];
-                        let difference: [f64; D] = std::array::from_fn(|a| mean[a] - theirs[a]);
-                        largest = largest.max(norm_squared(&difference));
+                    for axis in 0..D {
+                        offset[axis] += 1;
+                        if offset[axis] <= reach[axis] {
+                            continue 'offsets;
+                        }
+                        offset[axis] = -reach[axis];
                     }
+                    break;
                 }
-                for axis in 0..D {
-                    offset[axis] += 1;
-                    if offset[axis] <= reach[axis] {
-                        continue 'offsets;
-                    }
-                    offset[axis] = -reach[axis];
-                }
-                break;
             }
-        }
+            largest
+        };
+        let largest = reduce_ranges(
+            self.cells.num_cells(),
+            CELLS_PER_STENCIL_TASK,
+            0.0,
+            largest_over,
+            f64::max,
+        );
         largest.sqrt()
     }
 

@@ -139,6 +139,9 @@
 //! #                                # where it covers the scene; default) | analytic (refused
 //! #                                # where it does not) | finite_difference (coloured, full
 //! #                                # neighbour pattern)
+//! # neighbor_skin = 0.15           # sph: the neighbour list's Verlet skin as a fraction of
+//! #                                # the interaction radius (default 0.25; results do not
+//! #                                # depend on it, only the list's size and rebuilds)
 //!
 //! [integrator]                     # required
 //! method = "rk4"                   # any name printed by `pmol integrators`
@@ -445,6 +448,9 @@ pub struct SchemeSection {
     pub jacobian: Option<String>,
     /// sph with density by continuity: summation | prescribed initial density (default summation).
     pub initial_density: Option<String>,
+    /// sph: the neighbour list's Verlet skin as a fraction of the interaction radius
+    /// (default 0.25).
+    pub neighbor_skin: Option<f64>,
 }
 
 /// `particle_shifting = U` or `particle_shifting = { velocity = U, mode, every }`.
@@ -544,6 +550,7 @@ impl SchemeSection {
         add(self.volume_constraint.is_some(), "volume_constraint");
         add(self.jacobian.is_some(), "jacobian");
         add(self.initial_density.is_some(), "initial_density");
+        add(self.neighbor_skin.is_some(), "neighbor_skin");
         keys
     }
 }

@@ -42,6 +42,7 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "volume_constraint",
             "initial_density",
             "jacobian",
+            "neighbor_skin",
         ],
         "fvpm" => &[
             "flux",

@@ -502,4 +502,9 @@ impl<const D: usize> SphConfig<D> {
         self.wall_slip = slip;
         self
     }
+
+    pub fn with_skin_fraction(mut self, fraction: f64) -> Self {
+        self.skin_fraction = fraction;
+        self
+    }
 }

@@ -117,9 +117,11 @@ pub use walls::{WallSlip, WALL_SUPPORTS};
 use super::{Fields, Scheme, Totals};
 use crate::kernel::Kernel;
 use crate::neighbors::{Domain, NeighborList};
+use crate::parallel;
 use pmol_integrators::{
     AfterStep, Partition, SemiDiscreteSystem, SparsityPattern, StableStep, SystemError,
 };
+use rayon::prelude::*;
 use rhs::{Properties, Rates, View};
 
 /// Interaction radius = support·max h × this with a variable h, so that a moderate growth of h
@@ -810,31 +812,51 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
     /// (module documentation).
     fn after_step(&mut self, t: f64, dt: f64, x: &mut [f64]) -> Result<AfterStep, SystemError> {
         let mut after = AfterStep::default();
-        for i in 0..self.moving {
-            for axis in 0..D {
-                if !self.config.periodic[axis] {
-                    continue;
-                }
-                let (lo, hi) = (self.config.lo[axis], self.config.hi[axis]);
+        let config = &self.config;
+        // Wraps a position back into the box on periodic axes once it is half a box out;
+        // whether it did.
+        let wrap = |position: &mut [f64]| {
+            let mut wrapped = false;
+            for (axis, c) in position.iter_mut().enumerate() {
+                let (lo, hi) = (config.lo[axis], config.hi[axis]);
                 let length = hi - lo;
-                let c = &mut x[i * D + axis];
-                if *c < lo - 0.5 * length || *c >= hi + 0.5 * length {
+                if config.periodic[axis] && (*c < lo - 0.5 * length || *c >= hi + 0.5 * length) {
                     *c -= length * ((*c - lo) / length).floor();
-                    after.state_modified = true;
+                    wrapped = true;
                 }
             }
-        }
-        for i in 0..self.moving {
-            let position = &x[i * D..(i + 1) * D];
+            wrapped
+        };
+        let positions = &mut x[..self.moving * D];
+        after.state_modified = if self.moving >= PARALLEL_MIN_PARTICLES {
+            positions
+                .par_chunks_mut(D)
+                .with_min_len(parallel::ITEMS_PER_TASK)
+                .map(wrap)
+                .reduce(|| false, |a, b| a || b)
+        } else {
+            // Every position is wrapped (no short circuit).
+            let mut wrapped = false;
+            for position in positions.chunks_mut(D) {
+                wrapped |= wrap(position);
+            }
+            wrapped
+        };
+        // The first particle with a non-finite position, a density ≤ 0 or u < 0, or beyond
+        // a wall (the first, so the message does not depend on the thread count).
+        let x_now: &[f64] = x;
+        let (layout, wall_gap) = (self.layout, &self.wall_gap);
+        let check = |i: usize| -> Option<String> {
+            let position = &x_now[i * D..(i + 1) * D];
             let bad = if position.iter().any(|c| !c.is_finite()) {
                 Some(("position", f64::NAN))
             } else {
-                let rho = self.layout.densities().map(|o| x[o + i]);
-                let u = self.layout.energies().map(|o| x[o + i]);
+                let rho = layout.densities().map(|o| x_now[o + i]);
+                let u = layout.energies().map(|o| x_now[o + i]);
                 match (rho, u) {
                     (Some(r), _) if r.is_nan() || r <= 0.0 => Some(("density", r)),
                     (_, Some(u)) if u.is_nan() || u < 0.0 => Some((
-                        match self.config.energy_form {
+                        match config.energy_form {
                             EnergyForm::Symmetric => {
                                 "specific internal energy (the symmetric energy equation can \
                                  cool a particle next to a much higher pressure below zero, \
@@ -849,23 +871,36 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
                 }
             };
             if let Some((quantity, value)) = bad {
-                return Err(SystemError(format!(
-                    "SPH particle {i} at {:?} has {quantity} = {value:e} at t = {t:.6e}",
-                    position
-                )));
+                return Some(format!(
+                    "SPH particle {i} at {position:?} has {quantity} = {value:e} at t = {t:.6e}"
+                ));
             }
-            if let Some(axis) = (0..D).find(|&k| {
-                let gap = self.wall_gap[k];
-                self.config.walls[k]
-                    && !(self.config.lo[k] - gap < position[k]
-                        && position[k] < self.config.hi[k] + gap)
-            }) {
-                return Err(SystemError(format!(
-                    "SPH particle {i} at {position:?} crossed the wall on axis {axis} \
-                     (box [{}, {}], first wall-particle layer {:e} beyond) at t = {t:.6e}",
-                    self.config.lo[axis], self.config.hi[axis], self.wall_gap[axis]
-                )));
-            }
+            (0..D)
+                .find(|&k| {
+                    let gap = wall_gap[k];
+                    config.walls[k]
+                        && !(config.lo[k] - gap < position[k] && position[k] < config.hi[k] + gap)
+                })
+                .map(|axis| {
+                    format!(
+                        "SPH particle {i} at {position:?} crossed the wall on axis {axis} \
+                         (box [{}, {}], first wall-particle layer {:e} beyond) at t = {t:.6e}",
+                        config.lo[axis], config.hi[axis], wall_gap[axis]
+                    )
+                })
+        };
+        let first_bad = parallel::reduce_ranges(
+            self.moving,
+            parallel::ITEMS_PER_TASK,
+            None,
+            |range| range.into_iter().find_map(|i| check(i).map(|e| (i, e))),
+            |a: Option<(usize, String)>, b| match (a, b) {
+                (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+                (a, b) => a.or(b),
+            },
+        );
+        if let Some((_, message)) = first_bad {
+            return Err(SystemError(message));
         }
         if self
             .shift_after_step(dt, x)

@@ -16,6 +16,7 @@
 //! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009, `density_diffusion.rs`), continuity only; absent: off |
 //! | `scheme.energy` | `symmetric` (default) or `one_sided` form of seed eq. 2.8 ([`EnergyForm`]) |
 //! | `scheme.fluid_box` | `{ lo, hi }`: with `[initial.uniform]`, only the lattice particles inside this box are fluid at t = 0 (partial fill, e.g. a water column or a tank with a free surface); wall layers line the whole domain |
+//! | `scheme.neighbor_skin` | the neighbour list's Verlet skin as a fraction of the interaction radius (default [`DEFAULT_SKIN_FRACTION`]); the results do not depend on it (pairs beyond the support are skipped exactly), only the list's size and how often it is rebuilt, and, for the implicit integrators, the finite-difference Jacobian's pattern (support + skin) and how often the analytic one's is redrawn (at half the skin) |
 //! | `scheme.wall_slip` | with walls: `frozen` (default), `no_slip` or `free_slip`, the wall velocity of the viscous terms ([`WallSlip`], `walls.rs`) |
 //! | `physics.eos` | `ideal_gas`; `isentropic` (K = p/ρ^γ of the uniform state); `tait` (ρ₀ = ρ and c₀ = √(γ p/ρ) of the uniform state, so that the scene's p is the Tait stiffness ρ₀c₀²/γ) |
 //! | `physics.viscosity`, `physics.gravity` | the Morris viscous term and the body force |
@@ -36,7 +37,7 @@
 use super::{
     ArtificialViscosity, ContinuityForm, DensityMethod, EnergyForm, EquationOfState,
     InitialDensity, JacobianSource, ParticleSet, ShiftingMode, SmoothingLength, SphConfig,
-    SphScheme, WallSlip, WALL_SUPPORTS,
+    SphScheme, WallSlip, DEFAULT_SKIN_FRACTION, WALL_SUPPORTS,
 };
 use crate::kernel::{Kernel, KernelKind};
 use crate::scene::format::ParticleShiftingSection;
@@ -375,9 +376,21 @@ pub(super) fn config_and_particles<const D: usize>(
         .with_wall_slip(wall_slip)
         .with_volume_constraint(options.volume_constraint.unwrap_or(false))
         .with_jacobian(jacobian_source(options.jacobian.as_deref())?)
-        .with_initial_density(initial_density);
+        .with_initial_density(initial_density)
+        .with_skin_fraction(neighbor_skin(options.neighbor_skin)?);
     config.validate().map_err(error)?;
     Ok((config, particles))
+}
+
+/// `scheme.neighbor_skin` (default [`DEFAULT_SKIN_FRACTION`]).
+fn neighbor_skin(fraction: Option<f64>) -> Result<f64, SceneError> {
+    match fraction {
+        None => Ok(DEFAULT_SKIN_FRACTION),
+        Some(f) if f.is_finite() && f >= 0.0 => Ok(f),
+        Some(f) => Err(error(format!(
+            "scheme.neighbor_skin = {f}: the skin fraction must be finite and ≥ 0"
+        ))),
+    }
 }
 
 /// `scheme.jacobian` (default auto).

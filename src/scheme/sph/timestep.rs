@@ -19,7 +19,30 @@
 //! leapfrog).
 
 use super::SphScheme;
+use crate::parallel::{reduce_ranges, ITEMS_PER_TASK};
 use pmol_integrators::{SemiDiscreteSystem, StableStep};
+
+/// min_i step(i) over `0..n`, NaN if any step is NaN; in parallel chunks for large n, the
+/// same on any number of threads (a minimum, and NaN carried apart: `parallel.rs`).
+fn smallest_step(n: usize, step: impl Fn(usize) -> f64 + Sync) -> f64 {
+    let (smallest, nan) = reduce_ranges(
+        n,
+        ITEMS_PER_TASK,
+        (f64::INFINITY, false),
+        |range| {
+            range.fold((f64::INFINITY, false), |(smallest, nan), i| {
+                let dt = step(i);
+                (smallest.min(dt), nan || dt.is_nan())
+            })
+        },
+        |a, b| (a.0.min(b.0), a.1 || b.1),
+    );
+    if nan {
+        f64::NAN
+    } else {
+        smallest
+    }
+}
 
 impl<const D: usize> SphScheme<D> {
     pub(super) fn stable_step_at(&mut self, t: f64, x: &[f64]) -> StableStep {
@@ -31,15 +54,15 @@ impl<const D: usize> SphScheme<D> {
             return invalid;
         }
         let av = self.config.artificial_viscosity;
-        let mut dt_cfl = f64::INFINITY;
-        {
+        let dt_cfl = {
             let view = self.view(&self.neighbors);
-            for i in 0..self.moving {
-                let c = self.properties[i].sound_speed;
-                let mut max_mu: f64 = 0.0;
+            let (properties, neighbors, h) = (&self.properties, &self.neighbors, &self.h);
+            smallest_step(self.moving, |i| {
+                let c = properties[i].sound_speed;
                 let mut signal = c;
                 if let Some(av) = av {
-                    for &j in self.neighbors.neighbors_of(i) {
+                    let mut max_mu: f64 = 0.0;
+                    for &j in neighbors.neighbors_of(i) {
                         if let Some(pair) = view.pair(x, i, j as usize) {
                             let mu = av.mu(&pair);
                             if mu < 0.0 {
@@ -49,12 +72,11 @@ impl<const D: usize> SphScheme<D> {
                     }
                     signal = c + 1.2 * (av.alpha * c + av.beta * max_mu);
                 }
-                let dt = self.h[i] / signal;
-                if dt.is_nan() {
-                    return invalid;
-                }
-                dt_cfl = dt_cfl.min(dt);
-            }
+                h[i] / signal
+            })
+        };
+        if dt_cfl.is_nan() {
+            return invalid;
         }
         let mut best = StableStep {
             dt: dt_cfl,
@@ -65,22 +87,23 @@ impl<const D: usize> SphScheme<D> {
             self.rhs(t, x, &mut derivative);
             self.scratch = derivative;
         }
-        for (i, rates) in self.rates.iter().enumerate() {
-            let a = &rates.acceleration;
+        let (rates, h) = (&self.rates, &self.h);
+        let dt_force = smallest_step(rates.len(), |i| {
+            let a = &rates[i].acceleration;
             let magnitude = a.iter().map(|c| c * c).sum::<f64>().sqrt();
-            let dt = (self.h[i] / magnitude).sqrt();
-            if dt.is_nan() {
-                return StableStep {
-                    dt: f64::NAN,
-                    limited_by: "force",
-                };
-            }
-            if dt < best.dt {
-                best = StableStep {
-                    dt,
-                    limited_by: "force",
-                };
-            }
+            (h[i] / magnitude).sqrt()
+        });
+        if dt_force.is_nan() {
+            return StableStep {
+                dt: f64::NAN,
+                limited_by: "force",
+            };
+        }
+        if dt_force < best.dt {
+            best = StableStep {
+                dt: dt_force,
+                limited_by: "force",
+            };
         }
         if let Some(nu) = self.config.viscosity {
             let h_min = self.h[..self.moving]

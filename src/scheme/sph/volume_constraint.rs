@@ -38,8 +38,9 @@
 //! shifting; scenes/README.md).
 //! The sum runs in particle order, serially, so the result is independent of the thread count.
 
-use super::rhs::Properties;
+use super::rhs::{Properties, PARALLEL_MIN_PARTICLES};
 use super::SphConfig;
+use rayon::prelude::*;
 
 /// The volume ratio s = (Σ_i m/ρ_i)/|Ω| over the (already floored) densities of `props`.
 pub fn volume_ratio<const D: usize>(config: &SphConfig<D>, mass: f64, props: &[Properties]) -> f64 {
@@ -57,11 +58,21 @@ pub fn apply<const D: usize>(
     energies: Option<&[f64]>,
     props: &mut [Properties],
 ) {
-    for (i, p) in props.iter_mut().enumerate() {
+    let rescale = |(i, p): (usize, &mut Properties)| {
         let rho = s * p.rho;
         let u = energies.map_or(0.0, |e| e[i].max(0.0));
         let pressure = config.eos.pressure(rho, u) + config.background_pressure;
         *p = Properties::new(rho, pressure, config.eos.sound_speed(rho, u));
+    };
+    // One writer per particle: the same on any number of threads.
+    if props.len() >= PARALLEL_MIN_PARTICLES {
+        props
+            .par_iter_mut()
+            .with_min_len(crate::parallel::ITEMS_PER_TASK)
+            .enumerate()
+            .for_each(rescale);
+    } else {
+        props.iter_mut().enumerate().for_each(rescale);
     }
 }
 

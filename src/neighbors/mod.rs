@@ -523,7 +523,9 @@ impl<const D: usize> NeighborList<D> {
     /// Also true before the first build, when the particle count changed, and for non-finite
     /// positions (so that [`update`](Self::update) reports them). Allocation-free (the cell
     /// buffers are sized by each build); O(n) for test 1 and the checkpoint,
-    /// O(n + cells·∏(2k_a + 1)/2) when test 2 runs in full.
+    /// O(n + cells·∏(2k_a + 1)/2) when test 2 runs in full. Its passes run in parallel chunks
+    /// combined by maxima only (`parallel.rs`), so the answer does not depend on the thread
+    /// count.
     pub fn needs_rebuild(&mut self, positions: &[[f64; D]]) -> bool {
         if self.builds == 0 || positions.len() != self.reference_positions.len() {
             return true;

@@ -50,17 +50,18 @@
 //! criterion's): leapfrog 2.58 ms/step on 2 threads (3.87e6 particle-steps/s, 12.9× PySPH),
 //! 4.92 on one (2-thread/1-thread 1.90); skin 0.15: 2.48 and 4.48 ms (13.4×, 7.4×).
 //!
-//! These 40 steps start from the lattice. Over a whole run the step gets slower as the vortex
-//! mixes the particles in memory (one thread: 5.0 ms/step around t = 0.1, 5.9 around t = 0.5,
-//! with 440–465 thousand entries throughout), so the figure to hold against PySPH's, which is
-//! a whole run, is that of `sph_taylor_green_accuracy -- 100 leapfrog` (1000 steps to t = 0.5,
+//! These 40 steps start from the lattice. Over a whole run the step gets slower (one thread:
+//! 5.0 ms/step around t = 0.1, 5.9 around t = 0.5), and not for the obvious reasons: the
+//! entries (440–465 thousand) and interacting pairs (280 512 at t = 0.05, 275 920 at 0.55)
+//! stay the same, the list builds add ~0.08 ms/step, and the particles renumbered by cell at
+//! t ≈ 0.5 step as slowly (6.2–6.5 against 6.3–6.9 ms, a temporary example). So the figure to
+//! hold against PySPH's, which is a whole run, is that of `sph_taylor_green_accuracy -- 100 leapfrog` (1000 steps to t = 0.5,
 //! CFL control, list builds and checks included; KE error −0.166 against PySPH's −0.872): on
 //! 2 threads 3.19–4.10 s over twelve runs of the session-12 build (up to 5.2 s in a loaded
 //! spell, where the CPU time rose as much), median about 3.5 s (2.9e6 particle-steps/s,
 //! 9.5×), 3.19 s (10.5×) in the quietest; with `scheme.neighbor_skin=0.15` (its last
 //! argument) 3.16–3.20 s in the quiet runs (10.5×), 0.87–0.98 of the default skin's time in
-//! five alternated pairs (median 0.94). A cell-order renumbering of the particles would remove the
-//! slow-down from mixing; it is not done (it changes the bits whenever it renumbers).
+//! five alternated pairs (median 0.94).
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the

@@ -230,10 +230,14 @@ fn frozen_volume_ratio_confines_a_density_perturbation_to_its_pattern_column() {
     );
 }
 
-/// The Jacobian an implicit run is given (`scheme.jacobian`, `src/scheme/sph/jacobian.rs`).
+/// The Jacobian an implicit run is given (`scheme.jacobian`, `src/scheme/sph/jacobian.rs`):
+/// the analytic one with kinematic position rows (the default, `sparsity.rs`) or with the
+/// shift's derivatives kept in them (`scheme.jacobian_exact_positions = true`), or coloured
+/// finite differences.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Jacobian {
     Analytic,
+    AnalyticExactPositions,
     FiniteDifference,
 }
 
@@ -242,12 +246,16 @@ enum Jacobian {
 fn implicit_runs(method: &str, jacobian: Jacobian) -> (usize, usize, f64) {
     let sets: &[&str] = match jacobian {
         Jacobian::Analytic => &["scheme.jacobian=analytic"],
+        Jacobian::AnalyticExactPositions => &[
+            "scheme.jacobian=analytic",
+            "scheme.jacobian_exact_positions=true",
+        ],
         Jacobian::FiniteDifference => &["scheme.jacobian=finite_difference"],
     };
     let (_, coarse) = run_at(16, 0.1, 0.03, method, sets);
     let (error, fine) = run_at(16, 0.1, 0.003, method, sets);
     let analytic = match jacobian {
-        Jacobian::Analytic => fine.jacobian_assemblies,
+        Jacobian::Analytic | Jacobian::AnalyticExactPositions => fine.jacobian_assemblies,
         Jacobian::FiniteDifference => 0,
     };
     assert!(
@@ -269,8 +277,12 @@ fn implicit_runs(method: &str, jacobian: Jacobian) -> (usize, usize, f64) {
 /// (119 Newton failures; the truncated pattern is part of the cause, what else is not settled:
 /// scenes/README.md, "Session 7"); ESDIRK34 43 → 141 with the analytic one but 12 → 92 with
 /// finite differences (99 Newton failures, which the elimination of scenes/README.md traced to
-/// the volume ratio's rank-one term that no sparse Jacobian holds, `volume_constraint.rs`). The two combinations that meet the bound are asserted;
-/// the other two are pinned as work counts by the test after them.
+/// the volume ratio's rank-one term that no sparse Jacobian holds, `volume_constraint.rs`). The
+/// ESDIRK34 case runs with the shift's derivatives in the position rows: with the default
+/// kinematic rows its Ma = 0.03 run needs 23 steps instead of 43 and its Ma = 0.003 run 152
+/// instead of 141 (Newton-failure limited either way), a ratio of 6.6, so the ×5 bound is not
+/// met there. The two combinations that meet the bound are asserted; the others are pinned as
+/// work counts by the test after them.
 fn assert_step_count_does_not_grow_like_one_over_mach(
     method: &str,
     jacobian: Jacobian,
@@ -308,17 +320,20 @@ fn bdf_with_the_finite_difference_jacobian_does_not_grow_like_one_over_mach() {
 fn esdirk34_with_the_analytic_jacobian_does_not_grow_like_one_over_mach() {
     assert_step_count_does_not_grow_like_one_over_mach(
         "esdirk34",
-        Jacobian::Analytic,
+        Jacobian::AnalyticExactPositions,
         PINNED_ESDIRK34_KE_ERROR_16,
     );
 }
 
-/// The other two combinations (see above), pinned as work counts within 10 %: BDF with the
-/// analytic Jacobian 39 and 239 steps, ESDIRK34 with finite differences 12 and 92.
+/// The other combinations (see above), pinned as work counts within 10 %: BDF with the
+/// analytic Jacobian 39 and 203 steps (239 with the shift's derivatives in the position rows),
+/// ESDIRK34 with the default analytic one 23 and 152, with finite differences 12 and 92.
 #[test]
 fn implicit_step_counts_with_the_other_jacobian_are_pinned() {
     for (method, jacobian, pinned) in [
-        ("bdf", Jacobian::Analytic, [39, 239]),
+        ("bdf", Jacobian::Analytic, [39, 203]),
+        ("bdf", Jacobian::AnalyticExactPositions, [39, 239]),
+        ("esdirk34", Jacobian::Analytic, [23, 152]),
         ("esdirk34", Jacobian::FiniteDifference, [12, 92]),
     ] {
         let (coarse, fine, _) = implicit_runs(method, jacobian);
@@ -499,13 +514,20 @@ fn analytic_jacobian_matches_finite_differences_with_the_exact_terms() {
 /// these omissions relative to J v, per field, as regression pins (2 %): on the full (dense)
 /// pattern 1.80e-3 (positions: shifting's ∂δv/∂ρ), 1.11e-2 (velocities: the volume ratio) and
 /// 5.46e-2 (densities: shifting's ∂δv/∂ρ in the continuity term; 0.398 before the two-hop
-/// term ∂δv_l/∂x_j of the common neighbours l was added); on the scheme's pattern 9.20e-2,
-/// 0.138 and 0.218 (0.367 without the two-hop term). Without the volume constraint
+/// term ∂δv_l/∂x_j of the common neighbours l was added); on the scheme's pattern 0.661
+/// (its position rows keep ∂ẋ/∂x_i and ∂ẋ/∂v_i only, `sparsity.rs`; 9.20e-2 with
+/// `scheme.jacobian_exact_positions = true`), 0.138 and 0.218 (0.367 without the two-hop
+/// term). The position rows' omission is of the size of their J v because v moves the
+/// positions by 0.2 Δx and the velocities by 0.2 U, and ∂δv/∂x ~ U/Δx; in Newton's matrix
+/// I − hγJ it enters as hγ ∂δv/∂x, small at the steps of the low-Mach runs: the Newton
+/// iterations did not change (scenes/README.md, "Session 13"). Without the volume constraint
 /// the velocity rows are exact up to the ALE term's density dependence (measured 1.04e-4).
 #[test]
 fn analytic_jacobian_omission_with_every_term_on() {
     let dense = analytic_jacobian_errors(SCENE, &[], true);
     let truncated = analytic_jacobian_errors(SCENE, &[], false);
+    let exact_positions =
+        analytic_jacobian_errors(SCENE, &["scheme.jacobian_exact_positions=true"], false);
     let unconstrained = SCENE.replace("volume_constraint = true\n", "");
     let velocity_rows = analytic_jacobian_errors(&unconstrained, &[], true)[1];
     println!(
@@ -517,13 +539,19 @@ fn analytic_jacobian_omission_with_every_term_on() {
         ("dense, positions", dense[0], 1.799e-3),
         ("dense, velocities", dense[1], 1.114e-2),
         ("dense, densities", dense[2], 5.458e-2),
-        ("truncated, positions", truncated[0], 9.199e-2),
+        ("truncated, positions", truncated[0], 6.615e-1),
+        ("truncated, exact positions", exact_positions[0], 9.199e-2),
         ("truncated, velocities", truncated[1], 1.377e-1),
         ("truncated, densities", truncated[2], 2.184e-1),
     ] {
         assert_pinned(&format!("J v omission, {name}"), value, pinned);
     }
     assert!(velocity_rows < 1e-3, "{velocity_rows:.3e}");
+    assert_eq!(
+        exact_positions[1..],
+        truncated[1..],
+        "only the position rows differ"
+    );
 }
 
 /// The truncated Jacobian pattern is drawn at the positions of its last change, and the
@@ -568,4 +596,41 @@ fn the_jacobian_pattern_is_redrawn_at_half_the_skin_without_a_list_build() {
         builds,
         "a translation needs no list build"
     );
+}
+
+/// The analytic Jacobian's truncated pattern keeps two entries in each position row,
+/// ∂ẋ^a_i/∂x^a_i and ∂ẋ^a_i/∂v^a_i, which is what lets the linear solver eliminate the
+/// positions (`pmol_integrators::schur_complement_lu`); `scheme.jacobian_exact_positions = true`
+/// keeps the shift's derivatives there (particle i's block and its neighbours'). The velocity
+/// and density rows are the same either way.
+#[test]
+fn position_rows_are_kinematic_unless_the_exact_ones_are_asked_for() {
+    let n = 16 * 16;
+    let row_counts = |exact: bool| -> Vec<usize> {
+        let sets = [
+            "scheme.resolution=16".to_string(),
+            format!("scheme.smoothing_length.fixed={}", 1.0 / 16.0),
+            format!("scheme.jacobian_exact_positions={exact}"),
+        ];
+        let scene =
+            Scene::from_str_with(Path::new("scenes/taylor_green_sph.toml"), SCENE, &sets).unwrap();
+        let mut scheme = pmol::scheme::sph::build_scheme::<2>(&scene).unwrap();
+        let mut x = scheme.initial_state();
+        scheme.after_step(0.0, 0.0, &mut x).unwrap();
+        let pattern = scheme.sparsity().expect("a pattern");
+        let mut counts = vec![0; pattern.n()];
+        for (row, col) in pattern.entries() {
+            counts[row] += 1;
+            if !exact && row < 2 * n {
+                assert!(col == row || col == row + 2 * n, "entry ({row}, {col})");
+            }
+        }
+        counts
+    };
+    let kinematic = row_counts(false);
+    let exact = row_counts(true);
+    assert!(kinematic[..2 * n].iter().all(|&c| c == 2));
+    // On the lattice the 2h pattern holds 9 particles of 5 unknowns.
+    assert!(exact[..2 * n].iter().all(|&c| c >= 45), "{:?}", &exact[..4]);
+    assert_eq!(kinematic[2 * n..], exact[2 * n..]);
 }

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use diffsol::ode_solver::state::StateCommon;
 use diffsol::{
-    BdfState, DiffsolError, FaerSparseLU, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
+    BdfState, DiffsolError, NonLinearOp, OdeBuilder, OdeEquations, OdeSolverMethod,
     OdeSolverProblem, OdeSolverState, OdeSolverStopReason, RkState, Vector,
 };
 use serde::Serialize;
@@ -24,6 +24,7 @@ use crate::method::Method;
 use crate::modified_euler::ModifiedEuler;
 use crate::modified_euler_reuse::ModifiedEulerReuse;
 use crate::rk4::Rk4;
+use crate::schur_complement_lu::SchurComplementLu;
 use crate::system::{SemiDiscreteSystem, StableStep, SystemError};
 
 /// How the step size is chosen.
@@ -425,7 +426,9 @@ where
 }
 
 type Problem<'s, S> = OdeSolverProblem<DiffsolEquations<'s, S>>;
-type Ls = FaerSparseLU<f64>;
+/// The linear solver of every implicit method: faer's sparse LU after the elimination of the
+/// kinematic unknowns ([`crate::schur_complement_lu`]).
+type Ls = SchurComplementLu;
 
 fn solver_error(t: f64, e: DiffsolError) -> RunError {
     RunError::Solver {

@@ -5,8 +5,9 @@
 //!   Jacobian–vector product, sparsity pattern, leapfrog partition, operator between steps).
 //! - Explicit fixed-step methods, one file each: [`modified_euler`] (eqs. 2.10–2.11),
 //!   [`modified_euler_reuse`] (the seed's one-evaluation variant), [`leapfrog`], [`rk4`].
-//! - diffsol's BDF, TR-BDF2, ESDIRK34 (sparse LU on the system's pattern, coloured
-//!   finite-difference Jacobian) and Tsit45, through [`diffsol_adapter`].
+//! - diffsol's BDF, TR-BDF2, ESDIRK34 (sparse LU on the system's pattern after the
+//!   elimination of its kinematic rows, [`schur_complement_lu`]; the system's analytic or a
+//!   coloured finite-difference Jacobian) and Tsit45, through [`diffsol_adapter`].
 //! - [`run`]: one driver for every [`Method`]: fixed dt, CFL or adaptive control, exact output
 //!   times, NaN/Inf detection, [`RunStatistics`].
 //! - [`stability`]: stability functions, axis limits, linearised spectra and empirical maximum
@@ -31,6 +32,7 @@ pub mod method;
 pub mod modified_euler;
 pub mod modified_euler_reuse;
 pub mod rk4;
+pub mod schur_complement_lu;
 pub mod sparsity;
 pub mod stability;
 pub mod system;

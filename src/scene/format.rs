@@ -139,6 +139,9 @@
 //! #                                # where it covers the scene; default) | analytic (refused
 //! #                                # where it does not) | finite_difference (coloured, full
 //! #                                # neighbour pattern)
+//! # jacobian_exact_positions = true # sph, analytic Jacobian, particle shifting: keep the
+//! #                                # shift's derivatives in the position rows (default false:
+//! #                                # only ∂ẋ/∂x_i, ∂ẋ/∂v_i, so the LU eliminates the positions)
 //! # neighbor_skin = 0.15           # sph: the neighbour list's Verlet skin as a fraction of
 //! #                                # the interaction radius (default 0.25; results do not
 //! #                                # depend on it, only the list's size and rebuilds)
@@ -451,6 +454,9 @@ pub struct SchemeSection {
     /// sph: the neighbour list's Verlet skin as a fraction of the interaction radius
     /// (default 0.25).
     pub neighbor_skin: Option<f64>,
+    /// sph, analytic Jacobian: the position rows with all of the shift's derivatives
+    /// (default false: ∂ẋ/∂x_i and ∂ẋ/∂v_i only).
+    pub jacobian_exact_positions: Option<bool>,
 }
 
 /// `particle_shifting = U` or `particle_shifting = { velocity = U, mode, every }`.
@@ -551,6 +557,10 @@ impl SchemeSection {
         add(self.jacobian.is_some(), "jacobian");
         add(self.initial_density.is_some(), "initial_density");
         add(self.neighbor_skin.is_some(), "neighbor_skin");
+        add(
+            self.jacobian_exact_positions.is_some(),
+            "jacobian_exact_positions",
+        );
         keys
     }
 }

@@ -43,6 +43,7 @@ pub fn scheme_option_keys(kind: &str) -> &'static [&'static str] {
             "initial_density",
             "jacobian",
             "neighbor_skin",
+            "jacobian_exact_positions",
         ],
         "fvpm" => &[
             "flux",

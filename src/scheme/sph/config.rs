@@ -101,6 +101,11 @@ pub struct SphConfig<const D: usize> {
     pub volume_constraint: bool,
     /// How the implicit integrators get the Jacobian (`jacobian.rs`).
     pub jacobian: JacobianSource,
+    /// Whether the analytic Jacobian's position rows keep all of the transport shift's
+    /// derivatives (`true`) or only ∂ẋ^a_i/∂x^a_i and ∂ẋ^a_i/∂v^a_i (`false`, the default),
+    /// which lets the linear solver eliminate the positions (`sparsity.rs`; scene key
+    /// `scheme.jacobian_exact_positions`).
+    pub exact_position_rows: bool,
 }
 
 /// How the implicit integrators get ∂F/∂X (scene key `scheme.jacobian`).
@@ -348,6 +353,7 @@ impl<const D: usize> SphConfig<D> {
             wall_slip: WallSlip::Frozen,
             volume_constraint: false,
             jacobian: JacobianSource::Auto,
+            exact_position_rows: false,
         };
         config.validate()?;
         Ok(config)
@@ -465,6 +471,11 @@ impl<const D: usize> SphConfig<D> {
 
     pub fn with_jacobian(mut self, source: JacobianSource) -> Self {
         self.jacobian = source;
+        self
+    }
+
+    pub fn with_exact_position_rows(mut self, exact: bool) -> Self {
+        self.exact_position_rows = exact;
         self
     }
 

@@ -12,6 +12,7 @@
 //! | `scheme.initial_density` | density by continuity: `summation` (eq. 2.6 of the initial particles) or `prescribed` (the scene's ρ) start, [`InitialDensity`]; default `summation`, `prescribed` with a `fluid_box` or `[initial.taylor_green]` |
 //! | `scheme.volume_constraint` | `true`: densities read as s ρ_i so that Σ m/ρ = |Ω| (`volume_constraint.rs`; continuity, fully periodic); default false |
 //! | `scheme.jacobian` | the implicit integrators' Jacobian ([`JacobianSource`]): `auto` (default: the analytic one of `jacobian.rs` where it covers the scene), `analytic` (refused by name where it does not), `finite_difference` (coloured, on the full neighbour pattern) |
+//! | `scheme.jacobian_exact_positions` | `true`: the analytic Jacobian's position rows keep all of the transport shift's derivatives ∂δv_i/∂(x, ρ); default `false`: only ∂ẋ^a_i/∂x^a_i and ∂ẋ^a_i/∂v^a_i = 1, exact without shifting, and the linear solver then eliminates the positions before its LU (`sparsity.rs`, `pmol_integrators::schur_complement_lu`) |
 //! | `scheme.smoothing_length` | `{ factor = η }`: h_i = η (m/ρ_i)^{1/d} (default η = [`DEFAULT_ETA`]), or `{ fixed = h }` |
 //! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009, `density_diffusion.rs`), continuity only; absent: off |
 //! | `scheme.energy` | `symmetric` (default) or `one_sided` form of seed eq. 2.8 ([`EnergyForm`]) |
@@ -376,6 +377,7 @@ pub(super) fn config_and_particles<const D: usize>(
         .with_wall_slip(wall_slip)
         .with_volume_constraint(options.volume_constraint.unwrap_or(false))
         .with_jacobian(jacobian_source(options.jacobian.as_deref())?)
+        .with_exact_position_rows(options.jacobian_exact_positions.unwrap_or(false))
         .with_initial_density(initial_density)
         .with_skin_fraction(neighbor_skin(options.neighbor_skin)?);
     config.validate().map_err(error)?;

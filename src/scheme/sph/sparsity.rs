@@ -29,6 +29,16 @@
 //! drops are the entries of pairs beyond 2h, where the quintic spline's W′ is below a tenth of
 //! its peak: measured on a disordered 16² box, J·v of the velocity rows moves by 7 % of its
 //! norm (`tests/sph_low_mach.rs`), which Newton absorbs as an inexact Jacobian.
+//!
+//! The truncated pattern also keeps only two entries in each position row: ∂ẋ^a_i/∂x^a_i and
+//! ∂ẋ^a_i/∂v^a_i = 1. Without particle shifting that is all of the row (ẋ = v); with the
+//! transport velocity ẋ = v + δv it drops ∂δv_i/∂x_j, ∂δv_i/∂ρ_j and the cross terms
+//! ∂δv^a_i/∂x^b_i, so Newton's matrix I − hγJ differs from the exact one by hγ ∂δv/∂(x, ρ) in
+//! those rows. What it buys: the linear solver eliminates the positions before the LU
+//! (`pmol_integrators::schur_complement_lu`), which then factorises velocity and ρ only, 3
+//! unknowns per particle of 5 in 2D. `scheme.jacobian_exact_positions = true` keeps the whole
+//! rows (and the positions in the LU). Measured in scenes/README.md ("SPH low-Mach
+//! Taylor–Green", session 13).
 
 use super::SphScheme;
 use crate::kernel::Kernel;
@@ -61,8 +71,20 @@ impl<const D: usize> SphScheme<D> {
         let mut entries =
             Vec::with_capacity(k * k * (layout.particles + self.neighbors.neighbors().len()));
         let (mut rows, mut cols) = (Vec::with_capacity(k), Vec::with_capacity(k));
+        // The position rows of the truncated pattern: ∂ẋ/∂x on the diagonal and ∂ẋ/∂v = 1
+        // (module documentation); the position of a particle comes first in `indices_of`.
+        let kinematic_positions =
+            (truncated && !self.config.exact_position_rows).then_some(layout.dimension);
+        let velocity_offset = layout.velocities();
         for i in 0..layout.particles {
             layout.indices_of(i, &mut rows);
+            if let Some(d) = kinematic_positions {
+                for &r in &rows[..d] {
+                    entries.push((r, r));
+                    entries.push((r, r + velocity_offset));
+                }
+                rows.drain(..d);
+            }
             let couple = |j: usize, cols: &mut Vec<usize>, entries: &mut Vec<(usize, usize)>| {
                 layout.indices_of(j, cols);
                 for &r in rows.iter() {

@@ -50,18 +50,35 @@
 //! criterion's): leapfrog 2.58 ms/step on 2 threads (3.87e6 particle-steps/s, 12.9× PySPH),
 //! 4.92 on one (2-thread/1-thread 1.90); skin 0.15: 2.48 and 4.48 ms (13.4×, 7.4×).
 //!
-//! These 40 steps start from the lattice. Over a whole run the step gets slower (one thread:
-//! 5.0 ms/step around t = 0.1, 5.9 around t = 0.5), and not for the obvious reasons: the
-//! entries (440–465 thousand) and interacting pairs (280 512 at t = 0.05, 275 920 at 0.55)
-//! stay the same, the list builds add ~0.08 ms/step, and the particles renumbered by cell at
-//! t ≈ 0.5 step as slowly (6.2–6.5 against 6.3–6.9 ms, a temporary example). So the figure to
-//! hold against PySPH's, which is a whole run, is that of `sph_taylor_green_accuracy -- 100 leapfrog` (1000 steps to t = 0.5,
-//! CFL control, list builds and checks included; KE error −0.166 against PySPH's −0.872): on
-//! 2 threads 3.19–4.10 s over twelve runs of the session-12 build (up to 5.2 s in a loaded
-//! spell, where the CPU time rose as much), median about 3.5 s (2.9e6 particle-steps/s,
-//! 9.5×), 3.19 s (10.5×) in the quietest; with `scheme.neighbor_skin=0.15` (its last
-//! argument) 3.16–3.20 s in the quiet runs (10.5×), 0.87–0.98 of the default skin's time in
-//! five alternated pairs (median 0.94).
+//! These 40 steps start from the lattice, and a whole run steps more slowly (one thread:
+//! 5.2–5.4 ms/step over t < 0.15, 6.1–6.6 over 0.25–0.4; `examples/taylor_green_step_windows.rs`
+//! prints a run in windows of 40 steps). Session 14 counted why with callgrind's branch and
+//! cache simulation of two such windows, the first 40 steps and the 40 around t = 0.38
+//! (instruction and miss counts do not depend on the load; the commands are in the
+//! example's header). Without shifting the particles cluster: the interacting pairs grow
+//! from 273 500 to 290 000 (+6 %; back to 279 000 at t = 0.5, which is why the ends of a run
+//! looked alike), the instructions per step by 8 %, the branch misses by 30 % (77 000 →
+//! 100 000 per step: loop exits and skin fills whose lengths vary from row to row once the
+//! rows stop looking alike) and the L1 misses by 12 %. And the list's upkeep, which the first
+//! 40 steps hardly need (one build, no relative test), takes about a tenth of a whole run:
+//! of its `perf record` samples on one thread, with this session's changes, 78 % are the
+//! rates pass, 3.5 % the rebuild tests (5.8 % before the half stencil of
+//! `NeighborList::largest_mean_difference`), about 7 % the 49 builds, 11 % the rest
+//! (volume constraint, after-step checks, leapfrog, rayon).
+//!
+//! Session 14 also compiled the symmetric pair loop once per combination of its optional
+//! terms (`symmetric::upper_terms_of`), zeroed each row's slots in one fill and kept the
+//! kernel loop (`PairChunk::gradients`) out of line, with the same bits: per step 10.4 %
+//! fewer instructions and 39 % fewer branch misses in the first window, 11.0 % and 34 % in
+//! the late one. The figure to hold against PySPH's, which is a whole run, is that of
+//! `sph_taylor_green_accuracy -- 100 leapfrog` (1000 steps to t = 0.5, CFL control, list
+//! builds and checks included; KE error −0.166 against PySPH's −0.872). On 2 threads, twenty
+//! runs of each build alternated in one session: this one 2.98–3.82 s, median 3.16 s
+//! (3.17e6 particle-steps/s, 10.6× PySPH), the session-13 build 3.13–4.15 s, median 3.32 s
+//! (10.0×); new/old 0.80–1.11, median 0.96. (Session 12, in a busier spell, had measured the
+//! session-12 build at 3.19–4.10 s, median about 3.5 s, 9.5×; with `scheme.neighbor_skin=0.15`,
+//! its last argument, 0.87–0.98 of the default skin's time in five alternated pairs, median
+//! 0.94.)
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the

@@ -111,6 +111,63 @@ fn symmetric_and_gather_passes_agree_on_the_taylor_green_vortex() {
     assert_eq!(symmetric[..2 * n], x[2 * n..4 * n]);
 }
 
+/// The pair loop of the symmetric pass is compiled once per combination of its optional terms
+/// (`symmetric::upper_terms_of`): every one of the twelve (artificial viscosity on or off,
+/// Morris viscosity on or off, density by summation, by continuity, or by continuity with
+/// δ-SPH diffusion) agrees with the gather pass, which tests each term per pair.
+#[test]
+fn every_combination_of_the_optional_pair_terms_agrees_with_the_gather_pass() {
+    let base = TAYLOR_GREEN.replace("particle_shifting = 0.5\n", "");
+    assert!(base.contains("viscosity = { nu = 0.01 }\n"));
+    assert!(base.contains("density_diffusion = 0.1\n"));
+    let mut checked = 0;
+    for artificial_viscosity in [false, true] {
+        for viscous in [false, true] {
+            for density in ["summation", "continuity", "continuity_with_diffusion"] {
+                let mut text = base.clone();
+                if !viscous {
+                    text = text.replace("viscosity = { nu = 0.01 }\n", "");
+                }
+                if artificial_viscosity {
+                    text = text.replace(
+                        "volume_constraint = true\n",
+                        "volume_constraint = true\nartificial_viscosity = { alpha = 1.0, beta = 2.0 }\n",
+                    );
+                }
+                match density {
+                    "summation" => {
+                        text = text
+                            .replace("density = \"continuity\"", "density = \"summation\"")
+                            .replace("density_diffusion = 0.1\n", "")
+                            .replace("volume_constraint = true\n", "");
+                    }
+                    "continuity" => text = text.replace("density_diffusion = 0.1\n", ""),
+                    _ => {}
+                }
+                let scene = scene(
+                    &text,
+                    &[
+                        "scheme.resolution=24",
+                        "scheme.smoothing_length.fixed=0.041666666666666664",
+                    ],
+                );
+                assert_eq!(scene.physics.viscosity.is_some(), viscous);
+                let mut scheme = build_scheme::<2>(&scene).unwrap();
+                let x = perturbed(&scheme, 1.0 / 24.0);
+                let (symmetric, gather) = both_passes(&mut scheme, &x);
+                let n = scheme.moving();
+                let continuity = density != "summation";
+                assert_eq!(x.len(), if continuity { 5 * n } else { 4 * n });
+                let blocks = [2 * n..4 * n, 4 * n..5 * n];
+                let fields = if continuity { 2 } else { 1 };
+                assert_agree(&symmetric, &gather, &blocks[..fields]);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 12);
+}
+
 #[test]
 fn symmetric_and_gather_passes_agree_in_3d() {
     const BOX_3D: &str = r#"

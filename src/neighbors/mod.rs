@@ -246,6 +246,10 @@ const PARTICLES_PER_TASK: usize = 256;
 /// Cells per sequential task of the relative test's means (a few particles each).
 const CELLS_PER_TASK: usize = 64;
 
+/// Room for the half stencil of the relative test: ((2·[`RELATIVE_MAX_REACH`] + 1)³ − 1)/2
+/// offsets, the most in three dimensions.
+const HALF_STENCIL_CAPACITY: usize = ((2 * RELATIVE_MAX_REACH + 1).pow(3) - 1) / 2;
+
 /// Cells per sequential task of the relative test's stencil (up to (2·4 + 1)²/2 neighbour
 /// cells each in 2D).
 const CELLS_PER_STENCIL_TASK: usize = 16;
@@ -653,9 +657,44 @@ impl<const D: usize> NeighborList<D> {
     /// every axis a (cyclically on periodic axes), each pair once: the offsets o of one half
     /// of the stencil (the last non-zero component positive), since c' = c + o and c = c' − o
     /// give the same pair.
+    ///
+    /// The half stencil is listed once per call, and a neighbour cell's coordinate is wrapped
+    /// by a division only where it leaves the grid: testing every offset of the full stencil
+    /// and wrapping every coordinate with `rem_euclid` for every cell took 3.4 % of a whole
+    /// Taylor–Green leapfrog run at 100² on one thread (`perf record` of
+    /// `examples/taylor_green_step_windows.rs`).
     fn largest_mean_difference(&self, reach: [isize; D]) -> f64 {
         let per_axis = self.cells.cells_per_axis().map(|n| n as isize);
         let periodic = *self.cells.domain().periodic();
+        const {
+            assert!(
+                D <= 3,
+                "the half stencil is sized for up to three dimensions"
+            )
+        };
+        let mut half = [[0isize; D]; HALF_STENCIL_CAPACITY];
+        let mut offsets = 0;
+        let mut offset = reach.map(|k| -k);
+        'offsets: loop {
+            let upper_half = offset
+                .iter()
+                .rev()
+                .find(|&&o| o != 0)
+                .is_some_and(|&o| o > 0);
+            if upper_half {
+                half[offsets] = offset;
+                offsets += 1;
+            }
+            for axis in 0..D {
+                offset[axis] += 1;
+                if offset[axis] <= reach[axis] {
+                    continue 'offsets;
+                }
+                offset[axis] = -reach[axis];
+            }
+            break;
+        }
+        let half = &half[..offsets];
         // A maximum over cells: the same on any number of threads.
         let largest_over = |cells: std::ops::Range<usize>| {
             let mut largest = 0.0f64;
@@ -670,41 +709,25 @@ impl<const D: usize> NeighborList<D> {
                     *c = rest % n;
                     rest /= n;
                 }
-                let mut offset = reach.map(|k| -k);
-                'offsets: loop {
-                    let upper_half = offset
-                        .iter()
-                        .rev()
-                        .find(|&&o| o != 0)
-                        .is_some_and(|&o| o > 0);
-                    if upper_half {
-                        let mut other = 0isize;
-                        let mut inside = true;
-                        for axis in (0..D).rev() {
-                            let n = per_axis[axis];
-                            let mut c = coordinates[axis] + offset[axis];
-                            if periodic[axis] {
-                                c = c.rem_euclid(n);
-                            } else if !(0..n).contains(&c) {
-                                inside = false;
+                'half: for offset in half {
+                    let mut other = 0isize;
+                    for axis in (0..D).rev() {
+                        let n = per_axis[axis];
+                        let mut c = coordinates[axis] + offset[axis];
+                        if !(0..n).contains(&c) {
+                            if !periodic[axis] {
+                                continue 'half;
                             }
-                            other = other * n + c;
+                            c = c.rem_euclid(n);
                         }
-                        let other = other as usize;
-                        if inside && self.cell_spread[other] >= 0.0 {
-                            let theirs = &self.cell_mean_displacement[other];
-                            let difference: [f64; D] = std::array::from_fn(|a| mean[a] - theirs[a]);
-                            largest = largest.max(norm_squared(&difference));
-                        }
+                        other = other * n + c;
                     }
-                    for axis in 0..D {
-                        offset[axis] += 1;
-                        if offset[axis] <= reach[axis] {
-                            continue 'offsets;
-                        }
-                        offset[axis] = -reach[axis];
+                    let other = other as usize;
+                    if self.cell_spread[other] >= 0.0 {
+                        let theirs = &self.cell_mean_displacement[other];
+                        let difference: [f64; D] = std::array::from_fn(|a| mean[a] - theirs[a]);
+                        largest = largest.max(norm_squared(&difference));
                     }
-                    break;
                 }
             }
             largest
@@ -1102,6 +1125,79 @@ mod tests {
         let mut apart = shifted.clone();
         apart[500][0] += 1.01 * skin;
         assert!(list.needs_rebuild(&apart));
+    }
+
+    /// The relative test's max |m_c − m_c'| (half stencil, wrapping only off the grid)
+    /// against every ordered pair of non-empty cells within `reach` on each axis (cyclic
+    /// distance on periodic axes), with random means and empty cells, on grids of at most
+    /// ten cells per axis, where a reach of 4 covers nearly half of a periodic axis or more.
+    fn assert_largest_mean_difference_is_brute_force<const D: usize>(
+        domain: Domain<D>,
+        cutoff: f64,
+        seed: u64,
+    ) {
+        let mut list = NeighborList::new(domain, cutoff, 0.25 * cutoff).unwrap();
+        list.update(&random_positions(200, &domain, seed)).unwrap();
+        let per_axis = *list.cells.cells_per_axis();
+        let cells = list.cells.num_cells();
+        let mut rng = Lcg(seed);
+        list.cell_mean_displacement = (0..cells)
+            .map(|_| std::array::from_fn(|_| rng.next() - 0.5))
+            .collect();
+        list.cell_spread = (0..cells)
+            .map(|_| if rng.next() < 0.2 { -1.0 } else { 0.0 })
+            .collect();
+        let coordinates = |cell: usize| -> [usize; D] {
+            let mut rest = cell;
+            std::array::from_fn(|a| {
+                let c = rest % per_axis[a];
+                rest /= per_axis[a];
+                c
+            })
+        };
+        for k in 1..=RELATIVE_MAX_REACH as isize {
+            let reach = [k; D];
+            let mut expected = 0.0f64;
+            for c in 0..cells {
+                for other in 0..cells {
+                    if other == c || list.cell_spread[c] < 0.0 || list.cell_spread[other] < 0.0 {
+                        continue;
+                    }
+                    let (a, b) = (coordinates(c), coordinates(other));
+                    let within = (0..D).all(|axis| {
+                        let d = a[axis].abs_diff(b[axis]);
+                        let d = if domain.periodic()[axis] {
+                            d.min(per_axis[axis] - d)
+                        } else {
+                            d
+                        };
+                        d as isize <= k
+                    });
+                    if within {
+                        let (m, n) = (
+                            list.cell_mean_displacement[c],
+                            list.cell_mean_displacement[other],
+                        );
+                        let difference: [f64; D] = std::array::from_fn(|a| m[a] - n[a]);
+                        expected = expected.max(norm_squared(&difference));
+                    }
+                }
+            }
+            assert!(expected > 0.0);
+            assert_eq!(
+                list.largest_mean_difference(reach),
+                expected.sqrt(),
+                "reach {k}, cells per axis {per_axis:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn largest_mean_difference_is_the_brute_force_maximum() {
+        let plane = Domain::new([0.0; 2], [1.0, 0.7], [true, false]).unwrap();
+        assert_largest_mean_difference_is_brute_force(plane, 0.16, 3);
+        let box_3d = Domain::new([0.0; 3], [1.0, 0.8, 1.2], [true, false, true]).unwrap();
+        assert_largest_mean_difference_is_brute_force(box_3d, 0.2, 5);
     }
 
     /// On a Taylor–Green vortex sampled like the SPH benchmark (100², support 3Δx, skin a

@@ -707,7 +707,12 @@ impl<const D: usize> PairChunk<D> {
 
     /// ∇W_ij = s_ij (x_i − x_j) of the kept pairs with s = (∂W/∂r)/r, zero at r = 0
     /// ([`symmetrised_gradient`] with equal h).
-    #[inline(always)]
+    ///
+    /// Compiled apart from the pair loops that call it: inlined into the loop of
+    /// `symmetric::upper_terms_of`, LLVM turned a kernel select into a jump and stopped
+    /// vectorising the kernel (callgrind: 1.4× the instructions of this loop and 4 branch
+    /// misses per 100 pairs on the lattice), which this keeps from depending on the caller.
+    #[inline(never)]
     pub(super) fn gradients<K: Kernel>(&mut self, kernel: &K, h: f64) {
         for k in 0..self.len {
             let r = self.r2[k].sqrt();

@@ -44,7 +44,6 @@
 //! neighbour reach spans three lattice planes, 3072 rows, so on two threads a fifth of the
 //! rows are deferred, and the slots of three planes, 25 MB, do not fit in the cache).
 
-use super::artificial_viscosity::ArtificialViscosity;
 use super::density_diffusion::diffusion_rate;
 use super::gravity::add_gravity;
 use super::momentum::add_pressure_force;
@@ -257,7 +256,13 @@ fn finish_row<const D: usize>(
 /// Pass 1 for row i: the terms for row j of its entries j > i (those from `split` on) into
 /// `row_terms` (the row's slots; zero beyond the support; the slots j < i are not written);
 /// returns the sum of row i's own terms of those pairs, in row order.
+///
+/// The optional terms of the configuration (artificial viscosity, Morris viscosity, density
+/// by continuity, δ-SPH diffusion) are constants of [`upper_terms_of`], one copy compiled per
+/// combination, so that the pair loop tests none of them per pair and keeps fewer values
+/// live (the numbers and their order are those of the one loop with the tests).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn upper_terms<const D: usize, K: Kernel>(
     kernel: &K,
     view: &View<D>,
@@ -268,20 +273,74 @@ fn upper_terms<const D: usize, K: Kernel>(
     row_terms: &mut [PairTerms<D>],
     chunk: &mut PairChunk<D>,
 ) -> Rates<D> {
+    let args = (kernel, view, x, props, i, split, row_terms, chunk);
+    let continuity = view.layout.continuity;
+    let diffusion = continuity && view.config.density_diffusion.is_some();
+    match (
+        view.config.artificial_viscosity.is_some(),
+        view.config.viscosity.is_some(),
+        continuity,
+        diffusion,
+    ) {
+        (false, true, true, true) => upper_terms_of::<D, K, false, true, true, true>(args),
+        (false, true, true, false) => upper_terms_of::<D, K, false, true, true, false>(args),
+        (false, true, false, _) => upper_terms_of::<D, K, false, true, false, false>(args),
+        (false, false, true, true) => upper_terms_of::<D, K, false, false, true, true>(args),
+        (false, false, true, false) => upper_terms_of::<D, K, false, false, true, false>(args),
+        (false, false, false, _) => upper_terms_of::<D, K, false, false, false, false>(args),
+        (true, true, true, true) => upper_terms_of::<D, K, true, true, true, true>(args),
+        (true, true, true, false) => upper_terms_of::<D, K, true, true, true, false>(args),
+        (true, true, false, _) => upper_terms_of::<D, K, true, true, false, false>(args),
+        (true, false, true, true) => upper_terms_of::<D, K, true, false, true, true>(args),
+        (true, false, true, false) => upper_terms_of::<D, K, true, false, true, false>(args),
+        (true, false, false, _) => upper_terms_of::<D, K, true, false, false, false>(args),
+    }
+}
+
+/// The arguments of [`upper_terms`], passed on as one tuple.
+type UpperArgs<'a, 'v, const D: usize, K> = (
+    &'a K,
+    &'a View<'v, D>,
+    &'a [f64],
+    &'a [Properties],
+    usize,
+    usize,
+    &'a mut [PairTerms<D>],
+    &'a mut PairChunk<D>,
+);
+
+/// [`upper_terms`] for one combination of the optional terms: artificial viscosity (`AV`),
+/// Morris viscosity (`VISCOUS`), density by continuity (`CONTINUITY`) and δ-SPH diffusion
+/// (`DIFFUSION`, only with continuity).
+///
+/// The row's slots from `split` on are zeroed in one fill before the pairs are written:
+/// zeroing the skin entries between kept pairs as they were passed took one fill of varying
+/// length per kept pair, whose length the branch predictor could not learn once the
+/// particles had left the lattice (callgrind's branch simulation of
+/// `examples/taylor_green_step_windows.rs`: 14 000 of the 77 000 branch misses of a step on
+/// the lattice, 21 000 of 100 000 at t ≈ 0.38; 300 after).
+#[inline(never)]
+fn upper_terms_of<
+    const D: usize,
+    K: Kernel,
+    const AV: bool,
+    const VISCOUS: bool,
+    const CONTINUITY: bool,
+    const DIFFUSION: bool,
+>(
+    (kernel, view, x, props, i, split, row_terms, chunk): UpperArgs<'_, '_, D, K>,
+) -> Rates<D> {
     let mut own = Rates::<D>::default();
     let row = view.neighbors.neighbors_of(i);
-    // The next entry whose terms are not written yet (skin entries are zeroed as they are
-    // passed, instead of clearing the row first).
-    let mut unwritten = split;
+    row_terms[split..].fill(PairTerms::ZERO);
     let (positions, velocities) = (view.positions(x), view.velocities(x));
     let h = view.h[i];
     let m = view.mass;
     let p_i = &props[i];
     let v_i = &velocities[i];
-    let av: Option<&ArtificialViscosity> = view.config.artificial_viscosity.as_ref();
-    let nu = view.config.viscosity;
-    let continuity = view.layout.continuity;
-    let diffusion = view.config.density_diffusion;
+    let av = view.config.artificial_viscosity.as_ref();
+    let nu = view.config.viscosity.unwrap_or(0.0);
+    let delta = view.config.density_diffusion.unwrap_or(0.0);
     let mut next = split;
     while next < row.len() {
         next = chunk.gather(view.domain, positions, row, next, i, kernel, h, None);
@@ -292,32 +351,29 @@ fn upper_terms<const D: usize, K: Kernel>(
             let v_j = &velocities[j];
             let dv = std::array::from_fn(|a| v_i[a] - v_j[a]);
             let pair = Pair::from_gradient(chunk.dx[k], chunk.r2[k], dv, chunk.grad[k], h, h);
-            let e = chunk.entry[k] as usize;
-            row_terms[unwritten..e].fill(PairTerms::ZERO);
-            unwritten = e + 1;
             let c_mean = 0.5 * (p_i.sound_speed + p_j.sound_speed);
             let pi = match av {
-                Some(av) => av.pi(&pair, c_mean, 0.5 * (p_i.rho + p_j.rho)),
-                None => 0.0,
+                Some(av) if AV => av.pi(&pair, c_mean, 0.5 * (p_i.rho + p_j.rho)),
+                _ => 0.0,
             };
             let factor = p_i.pressure_over_rho2 + p_j.pressure_over_rho2 + pi;
             let mut acceleration = [0.0; D];
             add_pressure_force(&mut acceleration, m, factor, &pair);
-            let inverse_r2 = if nu.is_some() || diffusion.is_some() {
+            let inverse_r2 = if VISCOUS || DIFFUSION {
                 pair.inverse_regularised_r2()
             } else {
                 0.0
             };
-            if let Some(nu) = nu {
+            if VISCOUS {
                 let k = morris_factor(nu, p_i.inverse_rho, p_j.inverse_rho, &pair, inverse_r2);
                 add_viscous_force(&mut acceleration, m, k, &pair);
             }
             let (mut density_i, mut density_j) = (0.0, 0.0);
-            if continuity {
+            if CONTINUITY {
                 let rate = m * pair.dv_dot_grad;
                 density_i = rate;
                 density_j = rate;
-                if let Some(delta) = diffusion {
+                if DIFFUSION {
                     let volume_i = m * p_i.inverse_rho;
                     let volume_j = m * p_j.inverse_rho;
                     density_i += diffusion_rate(
@@ -334,12 +390,11 @@ fn upper_terms<const D: usize, K: Kernel>(
                 *a += t;
             }
             own.density += density_i;
-            row_terms[e] = PairTerms {
+            row_terms[chunk.entry[k] as usize] = PairTerms {
                 acceleration,
                 density_j,
             };
         }
     }
-    row_terms[unwritten..].fill(PairTerms::ZERO);
     own
 }

@@ -104,7 +104,7 @@ use std::time::Instant;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use pmol::neighbors::NeighborList;
 use pmol::scene::Scene;
-use pmol::scheme::sph::{build_scheme, SphScheme};
+use pmol::scheme::sph::build_scheme;
 use pmol_integrators::explicit::ExplicitStepper;
 use pmol_integrators::leapfrog::Leapfrog;
 use pmol_integrators::modified_euler_reuse::ModifiedEulerReuse;
@@ -143,29 +143,6 @@ smoothing_length = { fixed = 0.03125 }
 method = "rk4"
 cfl = 0.5
 "#;
-
-/// Interacting pairs (both directions) of the scheme at x.
-fn interacting_pairs<const D: usize>(scheme: &SphScheme<D>, x: &[f64]) -> usize {
-    let list = scheme.neighbor_list();
-    let domain = list.domain();
-    let (positions, _) = x[..scheme.moving() * D].as_chunks::<D>();
-    let h = scheme.smoothing_lengths();
-    let support = pmol::kernel::Kernel::support(&scheme.config().kernel);
-    (0..scheme.moving())
-        .map(|i| {
-            list.neighbors_of(i)
-                .iter()
-                .filter(|&&j| {
-                    let j = j as usize;
-                    let dx = domain.displacement(&positions[i], &positions[j]);
-                    let r2: f64 = dx.iter().map(|c| c * c).sum();
-                    let reach = support * h[i].max(h[j]);
-                    r2 < reach * reach
-                })
-                .count()
-        })
-        .sum()
-}
 
 /// CPU seconds (user + system, all threads) of this process so far, from /proc/self/stat in
 /// clock ticks of 1/100 s (the Linux USER_HZ); `None` where it cannot be read. On a shared
@@ -224,7 +201,7 @@ fn bench_case<const D: usize, S: ExplicitStepper + Send>(
             // Warm-up (neighbour list, buffers), then one timed run of several steps.
             stepper.step(&mut scheme, 0.0, dt, &mut x);
             let mut t = dt;
-            let pairs = interacting_pairs(&scheme, &x) as f64;
+            let pairs = scheme.interacting_pairs(&x) as f64;
             let entries = scheme.neighbor_list().neighbors().len();
             let builds = scheme.total_builds();
             let cpu_start = process_cpu_seconds();

@@ -66,28 +66,6 @@ fn measured_window(
     advance(stepper, scheme, t, dt, x, steps)
 }
 
-/// Pairs with r < support · h (both directions) among the list's entries at x.
-fn interacting_pairs(scheme: &SphScheme<2>, x: &[f64]) -> usize {
-    let list = scheme.neighbor_list();
-    let domain = list.domain();
-    let (positions, _) = x[..scheme.moving() * 2].as_chunks::<2>();
-    let h = scheme.smoothing_lengths();
-    let support = pmol::kernel::Kernel::support(&scheme.config().kernel);
-    (0..scheme.moving())
-        .map(|i| {
-            list.neighbors_of(i)
-                .iter()
-                .filter(|&&j| {
-                    let j = j as usize;
-                    let dx = domain.displacement(&positions[i], &positions[j]);
-                    let reach = support * h[i].max(h[j]);
-                    dx[0] * dx[0] + dx[1] * dx[1] < reach * reach
-                })
-                .count()
-        })
-        .sum()
-}
-
 fn argument(args: &[String], index: usize, name: &str, default: usize) -> usize {
     match args.get(index) {
         None => default,
@@ -131,7 +109,7 @@ fn main() {
         println!(
             "t = {t:.3}: {:.3} ms/step, {} interacting pairs, {} entries, {} builds, state {hash:016x}",
             1e3 * per_step,
-            interacting_pairs(&scheme, &x),
+            scheme.interacting_pairs(&x),
             scheme.neighbor_list().neighbors().len(),
             scheme.total_builds() - builds,
         );

@@ -303,3 +303,40 @@ fn symmetric_pass_swept_in_blocks_agrees_with_the_gather_pass() {
         });
     }
 }
+
+/// `SphScheme::interacting_pairs` (the pair count the benchmarks report) is the number of
+/// ordered pairs closer than the support that an all-pairs search finds, minimum images
+/// included, on a perturbed 16² Taylor–Green set.
+#[test]
+fn interacting_pairs_are_the_all_pairs_count() {
+    let text = TAYLOR_GREEN.replace("particle_shifting = 0.5\n", "");
+    let scene = scene(
+        &text,
+        &[
+            "scheme.resolution=16",
+            "scheme.smoothing_length.fixed=0.0625",
+        ],
+    );
+    let mut scheme = build_scheme::<2>(&scene).unwrap();
+    let x = perturbed(&scheme, 1.0 / 16.0);
+    let mut dxdt = vec![0.0; x.len()];
+    scheme.rhs(0.0, &x, &mut dxdt);
+    let n = scheme.moving();
+    let reach = 3.0 * 0.0625;
+    let image = |d: f64| d - d.round();
+    let mut expected = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let dx = [
+                image(x[2 * i] - x[2 * j]),
+                image(x[2 * i + 1] - x[2 * j + 1]),
+            ];
+            if i != j && dx[0] * dx[0] + dx[1] * dx[1] < reach * reach {
+                expected += 1;
+            }
+        }
+    }
+    // About the 24 lattice neighbours within 3Δx per particle.
+    assert!((20 * n..28 * n).contains(&expected), "{expected}");
+    assert_eq!(scheme.interacting_pairs(&x), expected);
+}

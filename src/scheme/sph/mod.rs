@@ -388,6 +388,30 @@ impl<const D: usize> SphScheme<D> {
         &self.neighbors
     }
 
+    /// The entries (i, j) of the current list's rows of the moving particles with
+    /// r_ij < support · max(h_i, h_j) at state x (both directions of a pair): the pairs a
+    /// right-hand side interacts, the other entries being the list's skin. For the pair
+    /// rates that the benchmarks report; serial, O(entries).
+    pub fn interacting_pairs(&self, x: &[f64]) -> usize {
+        let view = self.view(&self.neighbors);
+        let positions = view.positions(x);
+        let support = self.config.kernel.support();
+        (0..self.moving)
+            .map(|i| {
+                self.neighbors
+                    .neighbors_of(i)
+                    .iter()
+                    .filter(|&&j| {
+                        let j = j as usize;
+                        let dx = self.domain.displacement(&positions[i], &positions[j]);
+                        let reach = support * self.h[i].max(self.h[j]);
+                        crate::euler::dot(&dx, &dx) < reach * reach
+                    })
+                    .count()
+            })
+            .sum()
+    }
+
     /// Sets whether the rates pass evaluates each pair once where the configuration allows it
     /// (`symmetric.rs`; the default), or every pair from both sides as the general gather
     /// pass does. The two agree to round-off; the switch is for comparing them (the tests

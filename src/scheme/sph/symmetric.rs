@@ -259,8 +259,9 @@ fn finish_row<const D: usize>(
 ///
 /// The optional terms of the configuration (artificial viscosity, Morris viscosity, density
 /// by continuity, δ-SPH diffusion) are constants of [`upper_terms_of`], one copy compiled per
-/// combination, so that the pair loop tests none of them per pair and keeps fewer values
-/// live (the numbers and their order are those of the one loop with the tests).
+/// combination, so that the pair loop tests none of them per pair (the numbers and their
+/// order are those of the one loop with the tests; with the one fill and the kernel loop
+/// out of line, 10–11 % fewer instructions per step: `benches/sph_taylor_green.rs`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn upper_terms<const D: usize, K: Kernel>(

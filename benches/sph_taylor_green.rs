@@ -75,10 +75,15 @@
 //! builds and checks included; KE error −0.166 against PySPH's −0.872). On 2 threads, twenty
 //! runs of each build alternated in one session: this one 2.98–3.82 s, median 3.16 s
 //! (3.17e6 particle-steps/s, 10.6× PySPH), the session-13 build 3.13–4.15 s, median 3.32 s
-//! (10.0×); new/old 0.80–1.11, median 0.96. (Session 12, in a busier spell, had measured the
-//! session-12 build at 3.19–4.10 s, median about 3.5 s, 9.5×; with `scheme.neighbor_skin=0.15`,
-//! its last argument, 0.87–0.98 of the default skin's time in five alternated pairs, median
-//! 0.94.)
+//! (10.0×); new/old 0.80–1.11, median 0.96. In a busier spell later that day this build took
+//! 3.22–3.86 s (median 3.46 s, 9.6×) over eight runs, alternated with eight runs with
+//! `scheme.neighbor_skin=0.15` (its last argument): 0.82–1.10 of the default skin's time,
+//! median 0.94. The 40 steps of this bench in the same session: leapfrog 2.67 ms/step on 2
+//! threads (12.5×), 4.77 on one; skin 0.15 2.22 and 3.97 ms (15.0×); the 3D box 90.8 ms on
+//! one thread, 56.3 on two (gather 105.7 and 63.0). (Session 12, in a busier spell, had
+//! measured the session-12 build at 3.19–4.10 s, median about 3.5 s, 9.5×; with
+//! `scheme.neighbor_skin=0.15` 0.87–0.98 of the default skin's time in five alternated pairs,
+//! median 0.94.)
 //!
 //! (Leapfrog numbers with the leapfrog whose closing kick reads the predicted kicked
 //! components, integrators/src/leapfrog.rs on main; the earlier one, which kicked the

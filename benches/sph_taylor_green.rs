@@ -59,11 +59,13 @@
 //! from 273 500 to 290 000 (+6 %; back to 279 000 at t = 0.5, which is why the ends of a run
 //! looked alike), the instructions per step by 8 %, the branch misses by 30 % (77 000 →
 //! 100 000 per step: loop exits and skin fills whose lengths vary from row to row once the
-//! rows stop looking alike) and the L1 misses by 12 %. And the list's upkeep, which the first
-//! 40 steps hardly need (one build, no relative test), takes about a tenth of a whole run:
-//! of its `perf record` samples on one thread, with this session's changes, 78 % are the
-//! rates pass, 3.5 % the rebuild tests (5.8 % before the half stencil of
-//! `NeighborList::largest_mean_difference`), about 7 % the 49 builds, 11 % the rest
+//! rows stop looking alike) and the L1 misses by 12 % (the session-13 build; with the changes
+//! below +7 % instructions and +42 % branch misses, from fewer: 47 000 → 66 000 per step).
+//! And the list's upkeep, which the first 40 steps hardly need (one build, no relative
+//! test), takes about a tenth of a whole run: of its `perf record` samples on one thread,
+//! with this session's changes, 78 % are the rates pass, 3.5 % the rebuild tests (5.8 %
+//! before the half stencil of `NeighborList::largest_mean_difference`), about 7 % the 49
+//! builds, 11 % the rest
 //! (volume constraint, after-step checks, leapfrog, rayon).
 //!
 //! Session 14 also compiled the symmetric pair loop once per combination of its optional

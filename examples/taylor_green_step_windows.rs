@@ -53,17 +53,10 @@ fn advance(
     }
 }
 
-/// [`advance`] under a name of its own, for callgrind's `--toggle-collect`.
+/// Runs `window` under a name of its own, for callgrind's `--toggle-collect`.
 #[inline(never)]
-fn measured_window(
-    stepper: &mut Leapfrog,
-    scheme: &mut SphScheme<2>,
-    t: &mut f64,
-    dt: f64,
-    x: &mut [f64],
-    steps: usize,
-) {
-    advance(stepper, scheme, t, dt, x, steps)
+fn measured_window(window: impl FnOnce()) {
+    window()
 }
 
 fn argument(args: &[String], index: usize, name: &str, default: usize) -> usize {
@@ -103,7 +96,7 @@ fn main() {
     for _ in 0..windows {
         let builds = scheme.total_builds();
         let start = Instant::now();
-        measured_window(&mut stepper, &mut scheme, &mut t, dt, &mut x, steps);
+        measured_window(|| advance(&mut stepper, &mut scheme, &mut t, dt, &mut x, steps));
         let per_step = start.elapsed().as_secs_f64() / steps as f64;
         let hash = x.iter().fold(0u64, |h, v| h.rotate_left(5) ^ v.to_bits());
         println!(

@@ -7,9 +7,6 @@
 //! moved beyond half the Verlet skin) runs on rayon's pool, whose job queues allocate now and
 //! then (measured: 3 allocations in 200 rebuilds of 400 particles).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use pmol::euler::Primitive;
 use pmol::kernel::KernelKind;
 use pmol::reconstruction::{Limiter, Reconstruction};
@@ -18,27 +15,11 @@ use pmol::scheme::fvpm::{
 };
 use pmol_integrators::SemiDiscreteSystem;
 
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread. Counted per thread because rayon's workers (started by
-    /// the neighbour-list build at construction) allocate on their own while they start up.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+/// Counted per thread: rayon's workers (started by the neighbour-list build at construction)
+/// allocate on their own while they start up, and so does the harness.
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::{thread_allocations as allocations, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

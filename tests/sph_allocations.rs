@@ -1,7 +1,8 @@
 //! The SPH right-hand side allocates nothing after warm-up while its neighbour list stays valid
 //! (serial path, below `PARALLEL_MIN_PARTICLES`, and the parallel symmetric pass); when it
 //! must rebuild the list for moved positions, at most a few allocations inside the neighbour
-//! search are allowed (measured below).
+//! search are allowed (measured below). Counted on the test's thread and on the workers of the
+//! rayon pools the work runs in, not on the harness's threads.
 
 use std::path::Path;
 
@@ -11,7 +12,7 @@ use pmol_integrators::SemiDiscreteSystem;
 
 #[path = "support/counting_allocator.rs"]
 mod counting_allocator;
-use counting_allocator::{allocations, Counting};
+use counting_allocator::{count_this_thread, counted_allocations as allocations, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -69,8 +70,25 @@ fn assert_no_allocation_after_warm_up<const D: usize>(scheme: &mut SphScheme<D>,
     );
 }
 
+/// A pool of `threads` whose workers count their allocations.
+fn counted_pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .start_handler(|_| count_this_thread())
+        .build()
+        .unwrap()
+}
+
+/// The serial cases run in a counted pool of two threads (the global pool of a 2-core
+/// machine), so that the rayon work of a list rebuild is counted too.
 #[test]
 fn sph_rhs_does_not_allocate_after_warm_up() {
+    count_this_thread();
+    counted_pool(2).install(serial_cases);
+    symmetric_pairs_do_not_allocate_after_warm_up();
+}
+
+fn serial_cases() {
     let text = include_str!("../scenes/sod_sph.toml");
     for density in ["summation", "continuity"] {
         let sets = vec![
@@ -82,7 +100,6 @@ fn sph_rhs_does_not_allocate_after_warm_up() {
         assert_no_allocation_after_warm_up(&mut scheme, density);
     }
     rhs_with_shifting_does_not_allocate_after_warm_up();
-    symmetric_pairs_do_not_allocate_after_warm_up();
 }
 
 /// The same with particle shifting (`scenes/taylor_green_sph.toml` at 16², serial path): the
@@ -130,13 +147,11 @@ fn symmetric_pairs_do_not_allocate_after_warm_up() {
         assert!(scheme.uses_symmetric_pairs());
         scheme
     };
-    assert_no_allocation_after_warm_up(&mut scheme_at(16), "symmetric pairs, serial");
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap();
+    counted_pool(2).install(|| {
+        assert_no_allocation_after_warm_up(&mut scheme_at(16), "symmetric pairs, serial")
+    });
     let mut scheme = scheme_at(64);
-    pool.install(|| {
+    counted_pool(2).install(|| {
         assert_no_allocation_after_warm_up(&mut scheme, "symmetric pairs, two threads in blocks")
     });
 }

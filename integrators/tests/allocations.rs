@@ -1,8 +1,5 @@
 //! The explicit integrators and the driver's step loop allocate nothing after warm-up.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use pmol_integrators::explicit::{ExplicitMethod, ExplicitStepper};
 use pmol_integrators::leapfrog::Leapfrog;
 use pmol_integrators::modified_euler::ModifiedEuler;
@@ -11,18 +8,11 @@ use pmol_integrators::rk4::Rk4;
 use pmol_integrators::test_problems::LinearSystem;
 use pmol_integrators::{run, Method, RunConfig, SemiDiscreteSystem, StableStep, StepControl};
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+/// Counted per thread: nothing here starts a thread, and the harness's main thread allocates
+/// when it first waits for the result, which can fall inside a measured window (stop 18).
+#[path = "../../tests/support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::{thread_allocations as allocations, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -46,7 +36,7 @@ impl SemiDiscreteSystem for Decay {
     }
 }
 
-/// One test function: the counter is global, and parallel tests would count each other.
+/// One test function, as the shared allocator asks.
 #[test]
 fn no_allocation_after_warm_up() {
     explicit_steps_do_not_allocate_after_warm_up();
@@ -65,11 +55,11 @@ fn explicit_steps_do_not_allocate_after_warm_up() {
     for s in &mut steppers {
         let mut x = vec![1.0, 0.0];
         s.step(&mut system, 0.0, 0.01, &mut x);
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         for k in 1..1000 {
             s.step(&mut system, k as f64 * 0.01, 0.01, &mut x);
         }
-        assert_eq!(ALLOCATIONS.load(Ordering::Relaxed) - before, 0);
+        assert_eq!(allocations() - before, 0);
     }
 }
 
@@ -78,9 +68,9 @@ fn the_driver_loop_allocates_a_bounded_amount_independent_of_steps() {
     let count = |t_end: f64| {
         let mut x = vec![1.0; 1000];
         let cfg = RunConfig::new(Method::Rk4, StepControl::Cfl { courant: 1.0 }, 0.0, t_end);
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let stats = run(&mut Decay, &mut x, &cfg, &mut ()).unwrap();
-        (ALLOCATIONS.load(Ordering::Relaxed) - before, stats.steps)
+        (allocations() - before, stats.steps)
     };
     let (short, short_steps) = count(1.0);
     let (long, long_steps) = count(10.0);

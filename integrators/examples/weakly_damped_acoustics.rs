@@ -28,8 +28,8 @@ fn main() {
         "slow oscillator + {modes} fast modes, ζ = {zeta}, rtol = atol = {rtol:e}, t = 0 … {t_end}"
     );
     println!(
-        "{:>8} {:>10} {:>7} {:>6} {:>6} {:>14}  {}",
-        "ω", "method", "steps", "etf", "newton", "error in s", "steps at order 1..5"
+        "{:>8} {:>10} {:>7} {:>6} {:>6} {:>14}  steps at order 1..5",
+        "ω", "method", "steps", "etf", "newton", "error in s"
     );
     for omega in [1e1, 1e2, 1e3, 1e4] {
         for (name, cap) in [

@@ -440,7 +440,7 @@ mod tests {
             let x0: Vec<f64> = (0..N).map(|i| 1.0 + i as f64).collect();
             let eqn = DiffsolEquations::new(&mut system, &x0).unwrap();
             assert_eq!(eqn.structure.borrow().colours(), 1);
-            let x = Vec64::from_vec(x0.clone(), eqn.ctx.clone());
+            let x = Vec64::from_vec(x0.clone(), eqn.ctx);
             let jacobian = eqn.rhs().jacobian(&x, 0.0);
             for &value in jacobian.inner()[0].val() {
                 assert!(
@@ -491,9 +491,12 @@ mod tests {
                 return false;
             }
             for col in 0..pattern.n() {
-                for k in pattern.col_ptr()[col]..pattern.col_ptr()[col + 1] {
-                    let row = pattern.row_idx()[k];
-                    values[k] = if row == col {
+                let entries = pattern.col_ptr()[col]..pattern.col_ptr()[col + 1];
+                for (value, &row) in values[entries.clone()]
+                    .iter_mut()
+                    .zip(&pattern.row_idx()[entries])
+                {
+                    *value = if row == col {
                         -self.k[row] - 2.0 * self.c + 2.0 * x[row]
                     } else {
                         self.c
@@ -518,7 +521,7 @@ mod tests {
                 analytic,
             };
             let eqn = DiffsolEquations::new(&mut system, &x0).unwrap();
-            let x = Vec64::from_vec(x0.clone(), eqn.ctx.clone());
+            let x = Vec64::from_vec(x0.clone(), eqn.ctx);
             let jacobian = eqn.rhs().jacobian(&x, 0.0);
             assert_eq!(eqn.counters.jacobians.get(), 1);
             assert_eq!(eqn.counters.analytic_jacobians.get(), analytic as usize);
@@ -534,18 +537,23 @@ mod tests {
         )
         .unwrap();
         for col in 0..n {
-            for k in pattern.col_ptr()[col]..pattern.col_ptr()[col + 1] {
-                let row = pattern.row_idx()[k];
+            let entries = pattern.col_ptr()[col]..pattern.col_ptr()[col + 1];
+            let analytic = &matrices[0][entries.clone()];
+            let coloured = &matrices[1][entries.clone()];
+            for ((&row, &analytic), &coloured) in pattern.row_idx()[entries]
+                .iter()
+                .zip(analytic)
+                .zip(coloured)
+            {
                 let exact = if row == col {
                     -(1.0 + row as f64) - 6.0 + 2.0 * x0[row]
                 } else {
                     3.0
                 };
-                assert_eq!(matrices[0][k], exact, "analytic entry ({row}, {col})");
+                assert_eq!(analytic, exact, "analytic entry ({row}, {col})");
                 assert!(
-                    (matrices[1][k] - exact).abs() < 1e-6,
-                    "coloured entry ({row}, {col}): {} vs {exact}",
-                    matrices[1][k]
+                    (coloured - exact).abs() < 1e-6,
+                    "coloured entry ({row}, {col}): {coloured} vs {exact}"
                 );
             }
         }

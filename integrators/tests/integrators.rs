@@ -414,7 +414,7 @@ impl SemiDiscreteSystem for Projected {
     }
     fn sparsity(&self) -> Option<pmol_integrators::SparsityPattern> {
         // Alternate between the exact pattern and a dense one: both contain J's non-zeros.
-        if self.pattern_changes % 2 == 0 {
+        if self.pattern_changes.is_multiple_of(2) {
             self.inner.sparsity()
         } else {
             Some(pmol_integrators::SparsityPattern::dense(2))
@@ -425,12 +425,12 @@ impl SemiDiscreteSystem for Projected {
         if x[0].abs() > 10.0 {
             return Err(SystemError("state left the box".into()));
         }
-        let sparsity_changed = self.step % 5 == 0;
+        let sparsity_changed = self.step.is_multiple_of(5);
         if sparsity_changed {
             self.pattern_changes += 1;
         }
         // Renormalise onto the exact invariant circle every 7th step (a projection).
-        let state_modified = self.step % 7 == 0;
+        let state_modified = self.step.is_multiple_of(7);
         if state_modified {
             let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
             x[0] /= r;

@@ -71,8 +71,10 @@ fn sod_with_summation_density_meets_the_target() {
         start.elapsed().as_secs_f64()
     );
     assert!(l1 <= TARGET_L1, "L1 = {l1:e} > {TARGET_L1:e}");
-    assert_pinned("summation", l1, 6.6945808e-3);
+    assert_pinned("summation", l1, SUMMATION_PIN);
 }
+
+const SUMMATION_PIN: f64 = 6.6945808e-3;
 
 const CONTINUITY: &str = "scheme.density=\"continuity\"";
 
@@ -96,22 +98,35 @@ fn sod_with_continuity_density_meets_the_target() {
 
 const CONTINUITY_PIN: f64 = 6.7821550e-3;
 
-#[test]
-fn sod_continuity_error_converges_under_particle_refinement() {
+/// Observed order of L1(ρ) over 100 → 800 particles per unit length (least-squares slope,
+/// `norms::observed_order`; target ≥ 0.7), with the scene's density (`sets` empty) or another.
+fn observed_sod_order(label: &str, sets: &[&str], pin_at_400: f64) {
     let resolutions = [100.0, 200.0, 400.0, 800.0];
     let errors: Vec<f64> = resolutions
         .iter()
         .map(|&n| {
-            let set = format!("scheme.resolution={n}");
-            scene_l1(&[CONTINUITY, set.as_str()]).0
+            let resolution = format!("scheme.resolution={n}");
+            let mut all = sets.to_vec();
+            all.push(resolution.as_str());
+            scene_l1(&all).0
         })
         .collect();
     let order = observed_order(&resolutions, &errors).unwrap();
-    eprintln!(
-        "Sod SPH continuity L1 over 100, 200, 400, 800: {errors:?}, observed order {order:.3}"
-    );
-    assert!(order >= 0.7, "observed order {order}");
-    assert_pinned("continuity at 400", errors[2], CONTINUITY_PIN);
+    eprintln!("Sod SPH {label} L1 over 100, 200, 400, 800: {errors:?}, observed order {order:.3}");
+    assert!(order >= 0.7, "{label}: observed order {order}");
+    assert_pinned(&format!("{label} at 400"), errors[2], pin_at_400);
+}
+
+/// Density by summation (seed eq. 2.6): measured 0.724 (1.93e-2 → 4.37e-3).
+#[test]
+fn sod_summation_error_converges_under_particle_refinement() {
+    observed_sod_order("summation", &[], SUMMATION_PIN);
+}
+
+/// Density by continuity (seed eq. 2.7): measured 0.714 (1.93e-2 → 4.46e-3).
+#[test]
+fn sod_continuity_error_converges_under_particle_refinement() {
+    observed_sod_order("continuity", &[CONTINUITY], CONTINUITY_PIN);
 }
 
 /// Variants of the continuity density, none of which reaches 7e-3 (`src/scheme/sph/density.rs`,

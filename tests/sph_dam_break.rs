@@ -232,11 +232,13 @@ cfl = 0.3
 /// Runs the jet of [`jet_at_wall`] and checks, at every accepted step, the mass (exactly), the
 /// density (> 0) and the clearance of every wall face; returns the per-face clearances
 /// (x = 0, x = 2 (the wall the jet hits), y = 0, y = 1).
-fn jet_clearances(slip: &str) -> [f64; 4] {
+fn jet_clearances(slip: &str) -> ([f64; 4], u64) {
     let (watch, mass0, mass1) = watched_run(&jet_at_wall(slip));
+    let reflections = watch.scheme.wall_reflections();
     eprintln!(
         "jet at u = c0/10, wall_slip = {slip}: {} steps, clearance per face {:?} (spacing \
-         0.025), smallest at t = {:.3} at {:.4?}, ρ ∈ [{:.4}, {:.4}], front {:.4}",
+         0.025), smallest at t = {:.3} at {:.4?}, ρ ∈ [{:.4}, {:.4}], front {:.4}, \
+         {reflections} wall reflections",
         watch.steps,
         watch.face_clearance.map(|c| format!("{c:.3e}")),
         watch.closest.0,
@@ -249,47 +251,47 @@ fn jet_clearances(slip: &str) -> [f64; 4] {
     assert!(watch.min_density > 0.0, "{slip}");
     // The block did reach the wall: its front came within a spacing of x = 2.
     assert!(watch.face_clearance[1] < 0.025, "{slip}");
-    watch.face_clearance
+    // No particle beyond any face after any accepted step.
+    assert!(
+        watch.face_clearance.iter().all(|&c| c > 0.0),
+        "{slip}: {:?}",
+        watch.face_clearance
+    );
+    (watch.face_clearance, reflections)
 }
 
 #[test]
 fn a_fast_jet_does_not_penetrate_a_frozen_wall() {
-    let clearance = jet_clearances("frozen");
-    // No particle beyond any face at any step. Measured: 1.76e-3 (0.07 spacings) at the wall
-    // the jet hits, 5.39e-3 at the floor and the ceiling.
-    assert!(clearance.iter().all(|&c| c > 0.0), "{clearance:?}");
+    // Measured: 1.76e-3 (0.07 spacings) at the wall the jet hits, 5.39e-3 at the floor and
+    // the ceiling, held by the pressure term alone.
+    let (_, reflections) = jet_clearances("frozen");
+    assert_eq!(reflections, 0);
 }
 
 #[test]
 fn a_fast_jet_does_not_penetrate_a_no_slip_wall() {
-    let clearance = jet_clearances("no_slip");
     // Measured: 6.34e-3 at the wall the jet hits, 5.28e-3 at the floor and the ceiling (the
-    // Adami wall velocity damps the splash along the walls).
-    assert!(clearance.iter().all(|&c| c > 0.0), "{clearance:?}");
+    // Adami wall velocity damps the splash along the walls), by the pressure term alone.
+    let (_, reflections) = jet_clearances("no_slip");
+    assert_eq!(reflections, 0);
 }
 
+/// The splash thrown up and down the impacted wall runs along the ceiling and the floor (the
+/// set-up is symmetric about y = 0.5) as a film one or two particles thick. Free slip leaves
+/// it undamped, and with a free surface on its other side its pressure, hence the
+/// extrapolated wall pressure, is near zero, so the pressure term alone let it creep into the
+/// half-spacing gap before the first wall layer (−7.035e-4, 0.03 spacings beyond the face,
+/// at t = 1.6 on both faces). `walls::reflect_at_faces` bounces it back: measured clearance
+/// 4.80e-3 at the wall the jet hits and 1.3e-5 at the floor and ceiling; regression pin of
+/// the reflection count.
 #[test]
-fn a_fast_jet_does_not_penetrate_the_free_slip_wall_it_hits() {
-    let clearance = jet_clearances("free_slip");
-    // The wall the jet hits (measured clearance 4.80e-3) and the left wall hold every
-    // particle inside their faces.
-    for face in [0, 1] {
-        assert!(clearance[face] > 0.0, "face {face}: {clearance:?}");
-    }
-    // Known limit (measured, not fixed): the splash thrown up and down the impacted wall runs
-    // along the ceiling and the floor (the set-up is symmetric about y = 0.5) as a film one or
-    // two particles thick. Free slip leaves it undamped, and with a free surface on its other
-    // side its pressure, hence the extrapolated wall pressure, is near zero, so it creeps into
-    // the half-spacing gap before the first wall layer: −7.035e-4 (0.03 spacings beyond the
-    // face) at t = 1.6, on both faces. Regression pin (±5e-6); the scheme's own check stops
-    // a run whose particle reaches the wall layer itself (0.025 beyond the face).
-    for face in [2, 3] {
-        assert!(
-            (clearance[face] + 7.035e-4).abs() < 5e-6,
-            "face {face}: {clearance:?}"
-        );
-    }
+fn a_fast_jet_does_not_penetrate_the_free_slip_walls() {
+    let (clearance, reflections) = jet_clearances("free_slip");
+    eprintln!("free slip: {clearance:?}");
+    assert_eq!(reflections, FREE_SLIP_REFLECTIONS);
 }
+
+const FREE_SLIP_REFLECTIONS: u64 = 2;
 
 /// The scene key is checked by name.
 #[test]

@@ -5,7 +5,10 @@
 //! Each run must stay physical (finite state, ρ > 0, u ≥ 0: `after_step` stops the run
 //! otherwise) and keep its energy budget: with transmissive ends the moving particles gain the
 //! work of the buffers, (p_L u_L − p_R u_R) t, while no wave has reached an end; Noh's cold
-//! inflow does no work; the Sedov quadrant/octant is closed by walls at rest. The measured
+//! inflow does no work; the Sedov blasts run on the open full square/cube (transmissive edges
+//! without buffer particles: the ambient gas is cold and the blast does not reach them by
+//! t_end; with walls on a quadrant's symmetry axes a particle crossed a wall at t ≈ 0.17
+//! before the wall reflection, scenes/README.md), so their energy is conserved. The measured
 //! errors against the exact solutions are pinned as regressions (tolerances stated at each pin;
 //! they are tight so that any change of the scheme shows, not physical accuracy bounds).
 //!

@@ -15,7 +15,9 @@
 //! The numbers are regression pins measured (x86-64, release) with `cargo run --release
 //! --example taylor_green_low_mach -- 16 0.1 0.1,0.01 modified_euler` (and `… -- 16 0.1
 //! 0.03,0.003 modified_euler,bdf,esdirk34 - 1e-4`); the tolerance is stated at each assertion. The
-//! full table (25², t = 0.1, Ma down to 0.003, rtol = 1e-5) is in scenes/README.md.
+//! full tables (Ma down to 0.003, rtol = 1e-5) are in scenes/README.md, "SPH low-Mach
+//! Taylor–Green": the current one at 50², t = 0.5 (session 13, 2026-12-22), every method at
+//! 25², t = 0.5 (session 12), and the earlier 25², t = 0.1 ones (sessions 5 and 6).
 
 use std::path::Path;
 

@@ -76,6 +76,17 @@ fn sod_with_summation_density_meets_the_target() {
 
 const SUMMATION_PIN: f64 = 6.6945808e-3;
 
+/// `artificial_viscosity = {}` is the seed's gas-dynamics set (1, 2, 0.01) the scene spells
+/// out: the same bits. Leaving out β alone changes the result.
+#[test]
+fn artificial_viscosity_defaults_to_the_gas_dynamics_set() {
+    let (defaulted, _) = scene_l1(&["scheme.artificial_viscosity={}"]);
+    assert_eq!(defaulted, scene_l1(&[]).0);
+    let (without_beta, _) = scene_l1(&["scheme.artificial_viscosity={ beta = 0.0 }"]);
+    eprintln!("Sod SPH with β = 0: L1 = {without_beta:.7e}");
+    assert_ne!(without_beta, defaulted);
+}
+
 const CONTINUITY: &str = "scheme.density=\"continuity\"";
 
 /// Density by the continuity equation (seed eq. 2.7) on the same set-up (η = 1.2), started

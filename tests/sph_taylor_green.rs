@@ -7,8 +7,9 @@
 //! Measured relative error of the total kinetic energy at t = 0.5 (RK4, CFL 0.5; `cargo run
 //! --release --example taylor_green_low_mach -- N 0.5 0.1 rk4`): −2.473e-4 at 25² (pinned
 //! below; −9.33e-3 before the volume constraint and the shifting velocity 0.5, which were
-//! added for the low-Mach limit, tests/sph_low_mach.rs); 50² was −1.96e-2 before them and
-//! has not been re-measured. No convergence is asserted.
+//! added for the low-Mach limit, tests/sph_low_mach.rs); 50² was −1.96e-2 before them,
+//! −8.52e-3 with them in session 6 (2026-12-13) and −1.24e-2 with the session-13 build
+//! (2026-12-22; scenes/README.md, "SPH low-Mach Taylor–Green"). No convergence is asserted.
 //! Before the exact initial pressure, shifting and density diffusion, the scene lost −97 % at
 //! 50²: the particles paired and clustered along the stretching directions of the flow.
 

@@ -1,6 +1,8 @@
 //! Walls of the SPH scheme (Adami et al. 2012 boundary particles, `src/scheme/sph/walls.rs`):
 //! a gas at rest next to a wall is an exact equilibrium, a moving gas in a closed box never
-//! leaves it and keeps its mass exactly. Momentum of the fluid is not conserved (the wall
+//! leaves it (no particle beyond a wall face at any sampled time: the pressure term keeps most
+//! particles out, `walls::reflect_at_faces` bounces the few that end a step in the gap before
+//! the first wall layer) and keeps its mass exactly. Momentum of the fluid is not conserved (the wall
 //! exerts a force) and is not asserted.
 
 use std::path::Path;
@@ -60,7 +62,7 @@ method = "rk4"
 cfl = 0.3
 "#;
 
-/// Records, over every accepted step, the extreme positions of the moving particles.
+/// Records, over the outputs of a run, the extreme positions of the moving particles.
 struct Extremes<const D: usize> {
     moving: usize,
     lo: [f64; D],
@@ -93,8 +95,9 @@ impl<const D: usize> Observer for Extremes<D> {
 }
 
 /// Runs a closed-box scene with an observer at `outputs` equally spaced times; returns the
-/// extremes, the initial and final totals and the largest |v_x| reached at the end.
-fn run_closed_box<const D: usize>(text: &str, outputs: usize) -> (Extremes<D>, f64, f64, f64) {
+/// extremes, the initial and final mass, the mean v_x at the end and the number of wall
+/// reflections.
+fn run_closed_box<const D: usize>(text: &str, outputs: usize) -> (Extremes<D>, f64, f64, f64, u64) {
     let scene = Scene::from_str_with(Path::new("closed_box.toml"), text, &[]).unwrap();
     let mut scheme = build_scheme::<D>(&scene).unwrap();
     let mut x = scheme.initial_state();
@@ -117,7 +120,7 @@ fn run_closed_box<const D: usize>(text: &str, outputs: usize) -> (Extremes<D>, f
     let mass1 = scheme.totals(&x).mass;
     let v = scheme.layout().velocities();
     let mean_vx = (0..scheme.moving()).map(|i| x[v + i * D]).sum::<f64>() / scheme.moving() as f64;
-    (extremes, mass0, mass1, mean_vx)
+    (extremes, mass0, mass1, mean_vx, scheme.wall_reflections())
 }
 
 #[test]
@@ -143,13 +146,15 @@ fn gas_at_rest_next_to_walls_is_an_exact_equilibrium() {
 fn gas_bouncing_in_a_closed_1d_box_stays_inside_and_keeps_its_mass() {
     // u = 0.2 at c = 1.18 (Mach 0.17): the gas piles up against the right wall, a shock runs back and
     // reflects off the left wall within t = 1.
-    let (extremes, mass0, mass1, mean_vx) = run_closed_box::<1>(CLOSED_BOX_1D, 200);
+    let (extremes, mass0, mass1, mean_vx, reflections) = run_closed_box::<1>(CLOSED_BOX_1D, 200);
     eprintln!(
-        "1D penetration beyond the faces: {:e} {:e}",
+        "1D penetration beyond the faces: {:e} {:e}, {reflections} reflections",
         -extremes.lo[0],
         extremes.hi[0] - 1.0
     );
-    // Measured: the particles nearest the walls stay 2.7e-3 and 2.6e-3 inside the faces.
+    // Measured: the particles nearest the walls stay 2.7e-3 and 2.6e-3 inside the faces, by
+    // the pressure term alone.
+    assert_eq!(reflections, 0);
     assert!(
         extremes.lo[0] > 0.0 && extremes.hi[0] < 1.0,
         "{:?} {:?}",
@@ -162,21 +167,31 @@ fn gas_bouncing_in_a_closed_1d_box_stays_inside_and_keeps_its_mass() {
     assert!((mean_vx - 0.2).abs() > 0.1, "mean v_x = {mean_vx}");
 }
 
+const REFLECTIONS_2D: u64 = 13;
+
 #[test]
 fn gas_sloshing_in_a_closed_2d_box_stays_inside_and_keeps_its_mass() {
-    let (extremes, mass0, mass1, mean_vx) = run_closed_box::<2>(CLOSED_BOX_2D, 120);
+    let (extremes, mass0, mass1, mean_vx, reflections) = run_closed_box::<2>(CLOSED_BOX_2D, 120);
     for k in 0..2 {
-        let penetration = (-extremes.lo[k]).max(extremes.hi[k] - 1.0);
         eprintln!(
             "2D axis {k} penetration: {:e} {:e}",
             -extremes.lo[k],
             extremes.hi[k] - 1.0
         );
-        // No particle reaches the first wall layer (half a spacing, 0.025, beyond the face):
-        // `after_step` would have stopped the run. Regression pin of the measured largest
-        // entry into that gap, 7.7e-3 = 0.15 spacings (the face itself is not a hard limit).
-        assert!(penetration < 8e-3, "axis {k}: {penetration:e}");
+        // No particle beyond a face at any sampled time. Without the reflection, the
+        // pressure term let a particle 7.7e-3 (0.15 spacings) into the gap before the first
+        // wall layer (0.025 beyond the face).
+        assert!(
+            extremes.lo[k] >= 0.0 && extremes.hi[k] <= 1.0,
+            "axis {k}: {:?} {:?}",
+            extremes.lo,
+            extremes.hi
+        );
     }
+    // The reflection did act here (regression pin of its count: the same on any thread
+    // count).
+    eprintln!("2D: {reflections} wall reflections");
+    assert_eq!(reflections, REFLECTIONS_2D);
     assert_eq!(mass0, mass1);
     // 400 additions of m = ρ Δx² in floating point.
     assert!((mass0 - 1.0).abs() < 1e-13, "mass {mass0:e}");

@@ -162,6 +162,7 @@ pub fn run(args: &RunArgs) -> Result<String, String> {
         Err(e) => (observer.stats.clone(), Some(e.to_string())),
     };
     summary.effect_evaluations = scheme.effect_evaluations().into_iter().collect();
+    summary.state_corrections = scheme.state_corrections().into_iter().collect();
     summary.seed = scene.seed;
     summary.steps = stats.steps;
     summary.rejected_steps = stats.rejected_steps;

@@ -82,6 +82,9 @@ pub struct Summary {
     pub active_effects: Vec<String>,
     /// Evaluations of each active effect's term (an undeclared effect never appears).
     pub effect_evaluations: BTreeMap<String, u64>,
+    /// How often the scheme corrected the state after accepted steps, by kind
+    /// (`Scheme::state_corrections`: SPH with walls, `wall_reflections`).
+    pub state_corrections: BTreeMap<String, u64>,
     /// Seed of the random numbers, for schemes that use them.
     pub seed: Option<u64>,
     pub dt_min: f64,

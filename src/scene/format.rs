@@ -81,15 +81,25 @@
 //! [scheme]                         # required
 //! kind = "fv"                      # fv | sph | fvpm | kpm
 //! resolution = 400                 # fv: cells along x; the other axes get cells of the same
-//!                                  # width, round(resolution·L_k/L_x), at least 1
+//!                                  # width, round(resolution·L_k/L_x), at least 1;
+//!                                  # sph: particles per unit length on every axis (lattice
+//!                                  # spacing 1/resolution; with [initial.riemann] that of the
+//!                                  # left state, the right one spaced for equal masses)
 //! flux = "hllc"                    # exact | hllc | rusanov | roe | van_leer (default hllc)
 //! reconstruction = "first_order"   # first_order | muscl (default first_order)
 //! limiter = "minmod"               # with muscl: minmod | van_leer | mc | superbee
 //!                                  # (default minmod); refused with first_order
 //! # Scheme-specific keys (a key the chosen kind does not read is refused by name):
-//! # kernel = "wendland_c2"         # sph, fvpm (also top_hat), kpm: a pmol kernel name
+//! # kernel = "wendland_c2"         # sph, fvpm, kpm: gaussian | cubic_spline | quintic_spline
+//! #                                #   | wendland_c2 | wendland_c4 (KernelKind::from_name;
+//! #                                #   default cubic_spline); fvpm also top_hat (2D and
+//! #                                #   { eta = η }: not top_hat or the truncated gaussian);
+//! #                                #   kpm with interpolation = "kernel" only
 //! # density = "summation"          # sph: summation | continuity | continuity_volume
 //! # artificial_viscosity = { alpha = 1.0, beta = 2.0, epsilon = 0.01 }   # sph; absent = off
+//! #                                # Monaghan's (seed eq. 2.12): alpha ≥ 0, beta ≥ 0,
+//! #                                # epsilon > 0; a key left out takes the seed's
+//! #                                # gas-dynamics value, (1, 2, 0.01): `{}` is that set
 //! # smoothing_length = { factor = 1.3 }   # sph: h = η (m/ρ)^{1/d}, or { fixed = 0.01 }
 //! #                                # fvpm: h = η Δx (initial spacing; default η = 1), or { fixed = h }
 //! #                                #   or { eta = η }: h_i = η × local spacing, following the particles
@@ -485,14 +495,26 @@ pub struct BoxSection {
     pub hi: Vec<f64>,
 }
 
-/// `artificial_viscosity = { alpha, beta, epsilon }`.
+/// `artificial_viscosity = { alpha, beta, epsilon }`; each key left out takes the seed's
+/// gas-dynamics value (α, β, ε) = (1, 2, 0.01) (eq. 2.12), so `artificial_viscosity = {}` is
+/// that set.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ArtificialViscositySection {
+    #[serde(default = "default_alpha")]
     pub alpha: f64,
+    #[serde(default = "default_beta")]
     pub beta: f64,
     #[serde(default = "default_epsilon")]
     pub epsilon: f64,
+}
+
+fn default_alpha() -> f64 {
+    1.0
+}
+
+fn default_beta() -> f64 {
+    2.0
 }
 
 fn default_epsilon() -> f64 {

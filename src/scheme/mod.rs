@@ -64,6 +64,11 @@ pub trait Scheme: SemiDiscreteSystem {
     fn effect_evaluations(&self) -> Vec<(String, u64)> {
         Vec::new()
     }
+    /// How often the scheme corrected the state after an accepted step so far, by kind (SPH
+    /// with walls: `wall_reflections`, `sph/walls.rs`); empty for a scheme without any.
+    fn state_corrections(&self) -> Vec<(String, u64)> {
+        Vec::new()
+    }
     /// Wall time spent in named parts of the right-hand side so far (seconds), e.g.
     /// `neighbour_search`, for studies that count what accuracy costs.
     fn timings(&self) -> Vec<(String, f64)> {

@@ -78,7 +78,9 @@
 //! Transmissive ends are frozen buffer particles beyond the box (`particles.rs`), at their
 //! initial state, drifting with their initial velocity. Walls are frozen boundary particles too, whose
 //! pressure and density are extrapolated from the fluid at every evaluation (Adami et al.
-//! 2012; `walls.rs`); a fluid particle found beyond a wall stops the run with an error.
+//! 2012; `walls.rs`); a fluid particle that ends a step between a wall face and the first wall
+//! layer is reflected back into the box, and one that reached the layer stops the run with an
+//! error.
 
 mod artificial_viscosity;
 pub mod bodies;
@@ -158,8 +160,12 @@ pub struct SphScheme<const D: usize> {
     wall_velocities: Vec<[f64; D]>,
     /// Per wall axis, the distance from the wall face to the nearest wall-particle layer (half
     /// the lattice spacing): a fluid particle this far beyond the face has reached the wall
-    /// particles themselves and is reported as having crossed the wall.
+    /// particles themselves and is reported as having crossed the wall; one within it is
+    /// reflected (`walls::reflect_at_faces`).
     wall_gap: [f64; D],
+    /// Fluid particles reflected back into the box at a wall face so far
+    /// (`walls::reflect_at_faces`).
+    wall_reflections: u64,
     particles: ParticleSet<D>,
     h: Vec<f64>,
     neighbors: NeighborList<D>,
@@ -287,6 +293,7 @@ impl<const D: usize> SphScheme<D> {
                 })
                 .collect(),
             wall_gap: walls::wall_gaps(&particles, &config.lo, &config.hi, &config.walls),
+            wall_reflections: 0,
             wall_velocities: match config.wall_slip {
                 WallSlip::Frozen => Vec::new(),
                 _ => vec![[0.0; D]; n - particles.moving],
@@ -442,10 +449,26 @@ impl<const D: usize> SphScheme<D> {
         self.builds_of_replaced_lists + self.neighbors.builds()
     }
 
+    /// Fluid particles reflected back into the box at a wall face since construction
+    /// (`walls::reflect_at_faces`; each particle counts once per step it was reflected).
+    pub fn wall_reflections(&self) -> u64 {
+        self.wall_reflections
+    }
+
     /// For each term of [`EFFECT_NAMES`], the number of right-hand-side evaluations in which
     /// it was evaluated. A term the configuration does not enable stays at 0.
     pub fn effect_evaluations(&self) -> &[(String, u64)] {
         &self.effect_counts
+    }
+
+    /// [`Self::effect_evaluations`] of the terms the configuration enables only.
+    pub fn declared_effect_evaluations(&self) -> Vec<(String, u64)> {
+        self.effect_counts
+            .iter()
+            .zip(self.enabled_effects())
+            .filter(|(_, on)| *on)
+            .map(|(count, _)| count.clone())
+            .collect()
     }
 
     fn enabled_effects(&self) -> [bool; 7] {
@@ -827,8 +850,9 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
         })
     }
 
-    /// Wraps periodic positions that are more than half a period outside the box (then
-    /// `state_modified`), rejects non-finite states and, for the moving particles, ρ ≤ 0 or
+    /// Wraps periodic positions that are more than half a period outside the box and reflects
+    /// fluid particles found between a wall face and the first wall layer back into the box
+    /// (either: `state_modified`), rejects non-finite states and, for the moving particles, ρ ≤ 0 or
     /// u < 0 of the state (naming particle, position and time); applies post-step particle
     /// shifting when due (`shifting.rs`, then `state_modified`); updates a variable h; rebuilds
     /// the neighbour list if due and reports `sparsity_changed` when it was rebuilt since the
@@ -866,6 +890,21 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
             }
             wrapped
         };
+        if config.walls.contains(&true) {
+            let (positions, rest) = x.split_at_mut(self.layout.velocities());
+            let reflected = walls::reflect_at_faces(
+                &mut positions[..self.moving * D],
+                &mut rest[..self.moving * D],
+                &config.lo,
+                &config.hi,
+                &config.walls,
+                &self.wall_gap,
+            );
+            if reflected > 0 {
+                self.wall_reflections += reflected as u64;
+                after.state_modified = true;
+            }
+        }
         // The first particle with a non-finite position, a density ≤ 0 or u < 0, or beyond
         // a wall (the first, so the message does not depend on the thread count).
         let x_now: &[f64] = x;
@@ -971,6 +1010,20 @@ impl<const D: usize> SemiDiscreteSystem for SphScheme<D> {
 impl<const D: usize> Scheme for SphScheme<D> {
     fn dimension(&self) -> usize {
         D
+    }
+
+    /// The declared effects' counters of [`SphScheme::effect_evaluations`] (the others are
+    /// absent, not 0).
+    fn effect_evaluations(&self) -> Vec<(String, u64)> {
+        self.declared_effect_evaluations()
+    }
+
+    fn state_corrections(&self) -> Vec<(String, u64)> {
+        if self.config.walls.contains(&true) {
+            vec![("wall_reflections".to_string(), self.wall_reflections)]
+        } else {
+            Vec::new()
+        }
     }
 
     fn kind(&self) -> &'static str {

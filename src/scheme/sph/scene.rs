@@ -5,7 +5,7 @@
 //! | `scheme.resolution` | particles per unit length (of the left state for a Riemann problem) |
 //! | `scheme.kernel` | a [`KernelKind`] name (default `cubic_spline`) |
 //! | `scheme.density` | `summation` (default), `continuity` (seed eq. 2.7) or `continuity_volume` (ρ_i Σ_j (m/ρ_j) v_ij·∇W_ij, [`ContinuityForm::Volume`]) |
-//! | `scheme.artificial_viscosity` | `{ alpha, beta, epsilon }`; absent: off |
+//! | `scheme.artificial_viscosity` | `{ alpha, beta, epsilon }` (seed eq. 2.12), each defaulting to the gas-dynamics set (1, 2, 0.01), so `{}` is that set; absent: off |
 //! | `scheme.background_pressure` | p_b added to the equation of state (default 0; [`SphConfig::background_pressure`]) |
 //! | `scheme.density_diffusion` | δ of the δ-SPH density diffusion (continuity only, `density.rs`); absent: off |
 //! | `scheme.particle_shifting` | velocity scale U of the shifting velocity (`shifting.rs`), or `{ velocity = U, mode = "transport_velocity" (default) \| "post_step", every = k }` ([`ShiftingMode`]: post_step moves the positions by Δt δv after every k-th step, default k = 1, and works with leapfrog); absent: off |

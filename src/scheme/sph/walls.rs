@@ -53,32 +53,40 @@
 //!   for the fixed box walls only; the boundary particles of rigid bodies (`bodies/`) keep
 //!   their own (rigid-body) velocity in every case.
 //!
-//! Walls are not a hard constraint. The wall face lies half a lattice spacing before the first
-//! wall layer, and the pressure term does not hold a fluid particle exactly at the face: in
-//! an impact it may enter this gap by a small fraction of the spacing (the tests measure how
-//! much). A fluid particle that reaches the first wall layer (too large a step, too weak a
-//! pressure) stops the run with an error naming it (`after_step`).
+//! The pressure term alone is not a hard constraint. The wall face lies half a lattice
+//! spacing before the first wall layer, and the pressure term does not hold a fluid particle
+//! exactly at the face: in an impact it may enter this gap by a small fraction of the spacing.
+//! So after every accepted step a fluid particle found in the gap is reflected back into the
+//! box, position mirrored in the face and outward normal velocity reversed
+//! ([`reflect_at_faces`]; counted as `wall_reflections` in the run summary), and no fluid
+//! particle is beyond a wall face at the end of any step. A fluid particle that has reached
+//! the first wall layer itself (too large a step, too weak a pressure) stops the run with an
+//! error naming it (`after_step`): mirroring it would place it in the fluid by more than the
+//! gap, across the wall particles' own kernel support.
 //!
-//! Measured (`tests/sph_dam_break.rs`, every accepted step checked): in the dam break
-//! (`scenes/dam_break_sph.toml` at 20 per m, free slip) no fluid particle comes closer than
-//! 0.19 spacings to a wall face; a fluid block thrown at a wall at c₀/10 (no gravity) stays
-//! 0.07 (frozen), 0.25 (no slip) and 0.19 (free slip) spacings inside the wall it hits. With
-//! free slip, the thin splash film that then runs along the floor and ceiling, undamped and
-//! with near-zero pressure, creeps 0.03 spacings beyond those faces (not fixed; frozen and
-//! no-slip walls keep it 0.2 spacings inside).
+//! Measured (`tests/sph_walls.rs`, `tests/sph_dam_break.rs`, every accepted step checked): in
+//! the dam break (`scenes/dam_break_sph.toml` at 20 per m, free slip) no fluid particle comes
+//! closer than 0.19 spacings to a wall face and none is reflected; a fluid block thrown at a
+//! wall at c₀/10 (no gravity) stays 0.07 (frozen), 0.25 (no slip) and 0.19 (free slip)
+//! spacings inside the wall it hits, by the pressure term alone. With free slip, the thin
+//! splash film that then runs along the floor and ceiling, undamped and with near-zero
+//! pressure, crept 0.03 spacings beyond those faces before the reflection; now 2 reflections
+//! keep it inside (frozen and no-slip walls keep it 0.2 spacings inside with none). A gas
+//! sloshing in a closed 2D box (20², Mach 0.2) needs 13 reflections in 0.6 time units, where
+//! a particle reached 0.15 spacings into the gap before.
 //!
-//! Known limit (measured, not fixed): a strong shock running along a wall pushes fluid particles
-//! through it. The Sedov blast on a quadrant with walls on the symmetry axes (ideal gas,
-//! 40 particles per unit length) stops at t ≈ 0.17 with a fluid particle at the first wall
-//! layer, half a spacing beyond the face; the shipped Sedov scenes therefore use the open full
-//! plane (measured with `frozen` wall velocities; a deeper look at the ideal-gas wall density
-//! is the next step).
+//! Known limit (measured): a strong shock running along a wall pushes fluid particles into
+//! it. Before the reflection, the Sedov blast on a quadrant with walls on the symmetry axes
+//! (ideal gas, 40 particles per unit length) stopped at t ≈ 0.17 with a fluid particle at the
+//! first wall layer; with it, the run reaches t = 0.5 after 76 reflections (not validated
+//! against the exact solution: the shipped Sedov scenes use the open full plane).
 
 use super::eos::EquationOfState;
 use super::pair::Pair;
 use super::rhs::{Properties, View};
 use crate::euler::dot;
 use crate::kernel::Kernel;
+use rayon::prelude::*;
 
 /// Width of the wall-particle layers beyond a wall, in kernel supports of the initial h
 /// (Adami et al. 2012 need at least one support; the margin covers a growing variable h).
@@ -115,6 +123,60 @@ pub fn beyond_wall<const D: usize>(
     walls: &[bool; D],
 ) -> bool {
     (0..D).any(|k| walls[k] && (x[k] < lo[k] || x[k] > hi[k]))
+}
+
+/// Reflects every fluid particle that ended a step beyond a wall face but short of the first
+/// wall layer (`0 < d < gaps[k]` past the face) back into the box: its position is mirrored
+/// in the face, x_k → 2 lo_k − x_k (or 2 hi_k − x_k), and an outward normal velocity is
+/// reversed (an elastic bounce: |v| and so the kinetic energy are kept; the wall takes the
+/// normal momentum, as a wall does). `positions` and `velocities` hold the fluid particles
+/// only (`D` components each); a particle at or beyond the first layer is left for
+/// `after_step`'s check to report. Returns the number of particles reflected.
+///
+/// Why: the pressure term of (2.5) against the Adami wall particles keeps the fluid out of
+/// the wall, but not exactly at the face (module documentation), and a wall the fluid may
+/// enter is not a wall. The bounce is a guard applied after an accepted step, not a force: it
+/// changes nothing in a run whose particles stay inside, and its count is reported
+/// ([`super::SphScheme::wall_reflections`], `wall_reflections` in the run summary).
+pub fn reflect_at_faces<const D: usize>(
+    positions: &mut [f64],
+    velocities: &mut [f64],
+    lo: &[f64; D],
+    hi: &[f64; D],
+    walls: &[bool; D],
+    gaps: &[f64; D],
+) -> usize {
+    let reflect = |(position, velocity): (&mut [f64], &mut [f64])| -> usize {
+        let mut reflected = false;
+        for k in (0..D).filter(|&k| walls[k]) {
+            let (below, above) = (lo[k] - position[k], position[k] - hi[k]);
+            if below > 0.0 && below < gaps[k] {
+                position[k] = lo[k] + below;
+                velocity[k] = velocity[k].abs();
+                reflected = true;
+            } else if above > 0.0 && above < gaps[k] {
+                position[k] = hi[k] - above;
+                velocity[k] = -velocity[k].abs();
+                reflected = true;
+            }
+        }
+        usize::from(reflected)
+    };
+    let particles = positions.len() / D;
+    if particles >= super::PARALLEL_MIN_PARTICLES {
+        positions
+            .par_chunks_mut(D)
+            .zip(velocities.par_chunks_mut(D))
+            .with_min_len(crate::parallel::ITEMS_PER_TASK)
+            .map(reflect)
+            .sum()
+    } else {
+        positions
+            .chunks_mut(D)
+            .zip(velocities.chunks_mut(D))
+            .map(reflect)
+            .sum()
+    }
 }
 
 /// Per axis, the smallest distance from a wall face to a frozen particle beyond it (0 on axes
@@ -335,6 +397,52 @@ pub fn fill_wall_properties<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    type Pair2 = [f64; 2];
+
+    /// In the gap: mirrored in the face, outward normal velocity reversed, an inward one and
+    /// the tangential one kept; at or beyond the first layer, inside the box, or on an axis
+    /// without walls: untouched. Serial and parallel paths agree.
+    #[test]
+    fn particles_in_the_gap_are_mirrored_back_and_bounce() {
+        let (lo, hi, gaps) = ([0.0, 0.0], [1.0, 1.0], [0.05, 0.05]);
+        #[rustfmt::skip]
+        let cases: [(Pair2, Pair2, [bool; 2], Pair2, Pair2); 6] = [
+            // position, velocity, walls → position, velocity
+            ([0.5, -0.02], [0.3, -2.0], [true, true], [0.5, 0.02], [0.3, 2.0]),
+            ([1.01, 0.5], [0.5, 0.1], [true, true], [0.99, 0.5], [-0.5, 0.1]),
+            ([1.01, -0.01], [-0.5, -0.1], [true, true], [0.99, 0.01], [-0.5, 0.1]),
+            ([0.5, -0.05], [0.0, -1.0], [true, true], [0.5, -0.05], [0.0, -1.0]),
+            ([0.5, 0.5], [1.0, 1.0], [true, true], [0.5, 0.5], [1.0, 1.0]),
+            ([1.01, 0.5], [0.5, 0.0], [false, true], [1.01, 0.5], [0.5, 0.0]),
+        ];
+        for (position, velocity, walls, expected_position, expected_velocity) in cases {
+            let (mut x, mut v) = (position, velocity);
+            let reflected = reflect_at_faces(&mut x, &mut v, &lo, &hi, &walls, &gaps);
+            assert_eq!(
+                (x, v),
+                (expected_position, expected_velocity),
+                "{position:?}"
+            );
+            assert_eq!(reflected, usize::from(x != position), "{position:?}");
+        }
+        let n = super::super::PARALLEL_MIN_PARTICLES + 5;
+        let walls = [true, true];
+        let mut x: Vec<f64> = (0..2 * n)
+            .map(|k| -0.06 + 1.12 * (k as f64 / (2 * n) as f64))
+            .collect();
+        let mut v: Vec<f64> = (0..2 * n)
+            .map(|k| if k % 3 == 0 { -1.0 } else { 1.0 })
+            .collect();
+        let (mut x_serial, mut v_serial) = (x.clone(), v.clone());
+        let mut serial = 0;
+        for (p, u) in x_serial.chunks_mut(2).zip(v_serial.chunks_mut(2)) {
+            serial += reflect_at_faces(p, u, &lo, &hi, &walls, &gaps);
+        }
+        let parallel = reflect_at_faces(&mut x, &mut v, &lo, &hi, &walls, &gaps);
+        assert_eq!((parallel, &x, &v), (serial, &x_serial, &v_serial));
+        assert!(serial > 0);
+    }
 
     #[test]
     fn wall_velocities_reflect_the_normal_and_keep_or_reflect_the_tangential_part() {

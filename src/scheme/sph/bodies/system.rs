@@ -307,8 +307,12 @@ impl<const D: usize> Scheme for SphWithBodies<D> {
     }
 
     fn effect_evaluations(&self) -> Vec<(String, u64)> {
-        let mut counts = self.sph.effect_evaluations().to_vec();
+        let mut counts = self.sph.declared_effect_evaluations();
         counts.push(("bodies".to_string(), self.evaluations));
         counts
+    }
+
+    fn state_corrections(&self) -> Vec<(String, u64)> {
+        Scheme::state_corrections(&self.sph)
     }
 }

@@ -272,3 +272,47 @@ fn stable_step_names_the_viscous_limit_when_viscosity_dominates() {
     let (mut scheme, x) = disturbed_box(DensityMethod::Summation, None);
     assert_eq!(scheme.stable_step(0.0, &x).unwrap().limited_by, "cfl");
 }
+
+/// Variable h (module documentation of `scheme::sph`, "Smoothing length"): after an accepted
+/// step with summation density, h_i = η (m/ρ̃_i)^{1/d} where ρ̃_i = Σ_j m W(|x_ij|, h_i) uses the
+/// previous h_i (one fixed-point iteration per step). Checked against an all-pairs sum with
+/// the minimum image on the jittered box, whose h varies by particle.
+#[test]
+fn variable_h_follows_the_summation_density_of_the_previous_h() {
+    use pmol::kernel::Kernel;
+    let (mut scheme, mut x) = disturbed_box(DensityMethod::Summation, None);
+    let n = scheme.moving();
+    let m = scheme.totals(&x).mass / n as f64;
+    let h_before = scheme.smoothing_lengths()[..n].to_vec();
+    scheme.after_step(0.0, 1e-3, &mut x).unwrap();
+    let h_after = scheme.smoothing_lengths()[..n].to_vec();
+    let kernel = KernelKind::WendlandC2;
+    let mut worst: f64 = 0.0;
+    for i in 0..n {
+        let rho: f64 = (0..n)
+            .map(|j| {
+                let r2: f64 = (0..2)
+                    .map(|k| {
+                        let d = x[2 * i + k] - x[2 * j + k];
+                        let d = d - d.round();
+                        d * d
+                    })
+                    .sum();
+                m * kernel.value::<2>(r2.sqrt(), h_before[i])
+            })
+            .sum();
+        let expected = 1.3 * (m / rho).sqrt();
+        worst = worst.max((h_after[i] - expected).abs() / expected);
+    }
+    let (lo, hi) = h_after
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &h| {
+            (lo.min(h), hi.max(h))
+        });
+    eprintln!("variable h: {lo:.6e} … {hi:.6e}, worst relative deviation {worst:e}");
+    assert!(
+        hi / lo > 1.01,
+        "h should vary over the jittered box: {lo:e} … {hi:e}"
+    );
+    assert!(worst < 1e-13, "{worst:e}");
+}

@@ -311,7 +311,10 @@ fn sedov_2d_peak_and_shock_radius() {
         "the box holds E0 + ambient: {}",
         o.energy0
     );
-    assert!(drift.abs() < 1e-2, "energy drift {drift:e}");
+    // The semi-discrete system conserves E with the one-sided form of (2.8) too
+    // (`thermal_energy.rs`); what drifts is RK4's time error at CFL 0.3 through the blast
+    // (the kinetic energy is quadratic in the state): measured 3.39e-6, bounded at 3× that.
+    assert!(drift.abs() < 1e-5, "energy drift {drift:e}");
     assert!((r_peak - r_exact).abs() < 2.0 * dx, "peak at {r_peak}");
     assert_pinned("Sedov 2D peak", peak, SEDOV_2D_PEAK, 1e-4);
 }
@@ -335,7 +338,8 @@ fn sedov_3d_peak_and_shock_radius() {
         o.stats.steps
     );
     assert!((o.energy0 - 1.0).abs() < 1e-3, "E(0) = {}", o.energy0);
-    assert!(drift.abs() < 1e-2, "energy drift {drift:e}");
+    // As in 2D: measured 2.15e-6, bounded at ~5× that.
+    assert!(drift.abs() < 1e-5, "energy drift {drift:e}");
     assert!((r_peak - r_exact).abs() < 2.0 * dx, "peak at {r_peak}");
     assert_pinned("Sedov 3D peak", peak, SEDOV_3D_PEAK, 1e-4);
 }

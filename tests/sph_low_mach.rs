@@ -284,7 +284,8 @@ fn implicit_runs(method: &str, jacobian: Jacobian) -> (usize, usize, f64) {
 /// kinematic rows its Ma = 0.03 run needs 23 steps instead of 43 and its Ma = 0.003 run 152
 /// instead of 141 (Newton-failure limited either way), a ratio of 6.6, so the ×5 bound is not
 /// met there. The two combinations that meet the bound are asserted; the others are pinned as
-/// work counts by the test after them.
+/// work counts by the test after them. Over t = 0.5 (the issue's t_end) the defaults meet it
+/// too: `implicit_steps_with_the_default_jacobian_do_not_grow_like_one_over_mach_to_t_0_5`.
 fn assert_step_count_does_not_grow_like_one_over_mach(
     method: &str,
     jacobian: Jacobian,
@@ -343,6 +344,74 @@ fn implicit_step_counts_with_the_other_jacobian_are_pinned() {
             assert!(
                 (steps as f64 - pinned as f64).abs() <= 0.1 * pinned as f64,
                 "{method}, {jacobian:?}, Ma = {mach}: {steps} steps, pinned {pinned}"
+            );
+        }
+    }
+}
+
+/// The same question over the issue's t_end = 0.5 at 16², with the defaults the implicit
+/// runs get (the analytic Jacobian with kinematic position rows, uncapped BDF), rtol 1e-4:
+/// there the start-up transient that makes the t = 0.1 runs above Newton-failure limited is a
+/// small part of the run. Measured (`cargo run --release --example taylor_green_low_mach --
+/// 16 0.5 0.03,0.003 modified_euler,bdf,esdirk34 - 1e-4`): modified Euler 534 → 5 334 steps
+/// (×10), BDF 227 → 348 (×1.5), ESDIRK34 133 → 545 (×4.1); KE errors at Ma = 0.003 1.447e-2
+/// (explicit), 1.301e-2 (BDF), 1.884e-2 (ESDIRK34), so within 2× of the explicit one. Step
+/// counts pinned within 10 %, KE errors within 2 %.
+#[test]
+fn implicit_steps_with_the_default_jacobian_do_not_grow_like_one_over_mach_to_t_0_5() {
+    let (explicit_error, explicit_coarse) = run_at(16, 0.5, 0.03, "modified_euler", &[]);
+    let (explicit_error_fine, explicit_fine) = run_at(16, 0.5, 0.003, "modified_euler", &[]);
+    eprintln!(
+        "modified_euler: {} → {} steps, KE error {explicit_error:.3e} → \
+         {explicit_error_fine:.3e}",
+        explicit_coarse.steps, explicit_fine.steps
+    );
+    let explicit_ratio = explicit_fine.steps as f64 / explicit_coarse.steps as f64;
+    assert!(
+        (explicit_ratio - 10.0).abs() <= 0.5,
+        "explicit ×{explicit_ratio}"
+    );
+    assert_pinned(
+        "explicit KE error at Ma = 0.003, t = 0.5",
+        explicit_error_fine,
+        1.447e-2,
+    );
+    for (method, pinned_steps, pinned_error) in [
+        ("bdf", [227, 348], 1.301e-2),
+        ("esdirk34", [133, 545], 1.884e-2),
+    ] {
+        let (_, coarse) = run_at(16, 0.5, 0.03, method, &[]);
+        let (error, fine) = run_at(16, 0.5, 0.003, method, &[]);
+        eprintln!(
+            "{method}: {} → {} steps, KE error at Ma = 0.003 {error:.3e}, {} of {} Jacobians \
+             analytic",
+            coarse.steps, fine.steps, fine.analytic_jacobians, fine.jacobian_assemblies
+        );
+        assert!(
+            fine.jacobian_assemblies > 0 && fine.analytic_jacobians == fine.jacobian_assemblies,
+            "{method}: the default is the analytic Jacobian"
+        );
+        let ratio = fine.steps as f64 / coarse.steps as f64;
+        assert!(
+            ratio < 5.0 && fine.steps < explicit_fine.steps / 5,
+            "{method}: {} → {} steps against explicit {} → {}",
+            coarse.steps,
+            fine.steps,
+            explicit_coarse.steps,
+            explicit_fine.steps
+        );
+        assert!(
+            error.abs() <= 2.0 * explicit_error_fine.abs(),
+            "{method}: KE error {error:.3e} against {explicit_error_fine:.3e} explicit"
+        );
+        assert_pinned(&format!("{method} KE error, t = 0.5"), error, pinned_error);
+        for (steps, pinned) in [
+            (coarse.steps, pinned_steps[0]),
+            (fine.steps, pinned_steps[1]),
+        ] {
+            assert!(
+                (steps as f64 - pinned as f64).abs() <= 0.1 * pinned as f64,
+                "{method}: {steps} steps, pinned {pinned}"
             );
         }
     }

@@ -6,7 +6,7 @@
 //! | case | right-hand sides per step | KE error at t = 0.5 (`sph_taylor_green_accuracy`, CFL 0.5) |
 //! | --- | --- | --- |
 //! | `rk4` (transport-velocity shifting, the scene) | 4 (+ 4 shift passes) | +9.07e-3 at 100² (2026-12-13); at 50² −1.24e-2 with the session-13 build (2026-12-22, scenes/README.md), −8.5e-3 with the session-6 build (2026-12-13) |
-//! | `modified_euler_reuse` (the same shifting) | 1 (+ 1 shift pass) | +9.08e-3 at 100², −9.45e-3 at 50² |
+//! | `modified_euler_reuse` (the same shifting) | 1 (+ 1 shift pass) | +9.08e-3 at 100², −9.45e-3 at 50² (session 6, 2026-12-13; −1.13e-2 with the session-13 build) |
 //! | `modified_euler_reuse_without_shifting` | 1 | −0.166 at 100², −0.302 at 50² (the particles cluster) |
 //! | `leapfrog_post_step` (shifting after every step, `shifting.rs`) | 2 (leapfrog restarts after a shift) + 1 shift and 1 correction pass | +1.11e-2 at 100², −2.55e-2 at 50² |
 //! | `leapfrog` (no shifting) | 1 | −0.30 at 50² |

@@ -19,9 +19,10 @@
 //! 3–5 of diffsol's BDF are not A-stable, `integrators/examples/weakly_damped_acoustics.rs`).
 //! The smoothing length is h = Δx = 1/resolution (the scene's h/Δx at any resolution);
 //! defaults: 50, 0.5, `0.1,0.03,0.01,0.003`, `rk4,modified_euler,bdf,esdirk34`, no further
-//! scene overrides (`-`; e.g. `scheme.volume_constraint=false`), rtol = atol = 1e-5. The table
-//! of scenes/README.md ("SPH low-Mach Taylor–Green") is `-- 25 0.1 0.1,0.03,0.01,0.003
-//! rk4,modified_euler,modified_euler_reuse,bdf,esdirk34`. Explicit methods run at CFL 0.5 of
+//! scene overrides (`-`; e.g. `scheme.volume_constraint=false`), rtol = atol = 1e-5. The
+//! current table of scenes/README.md ("SPH low-Mach Taylor–Green", session 13) is `-- 50 0.5
+//! 0.1,0.03,0.01,0.003 <methods> - 1e-5`; the earlier 25², t = 0.1 ones were `-- 25 0.1
+//! 0.1,0.03,0.01,0.003 rk4,modified_euler,modified_euler_reuse,bdf,esdirk34`. Explicit methods run at CFL 0.5 of
 //! the stable step; bdf and esdirk34 adaptively with rtol = atol (1e-4 meets the 2×
 //! bound on the kinetic-energy error at 16² but not at 25², where the explicit error at
 //! Ma = 0.01 is only 6.5e-5).

@@ -55,7 +55,9 @@
 //! Taylor–Green vortex (`benches/sph_taylor_green_accuracy.rs`, CFL 0.5, KE error at t = 0.5,
 //! leapfrog with the closing kick at the predicted kicked components): 32² −1.51e-2, 50²
 //! −2.55e-2, 100² +1.11e-2 (leapfrog without shifting −0.20, −0.30 at 32², 50²; RK4 with
-//! transport-velocity shifting −1.18e-2, −8.5e-3, +9.07e-3), at two right-hand sides per step. Shifting only every fifth step
+//! transport-velocity shifting −1.18e-2, −8.5e-3, +9.07e-3 with the session-6 build of
+//! 2026-12-13; at 50² −1.24e-2 with the session-13 build, scenes/README.md), at two
+//! right-hand sides per step. Shifting only every fifth step
 //! (`every = 5`, five steps' shift at once) went unstable at 50² (ρ < 0 at t = 0.17). The
 //! cheaper accurate choice on that case is transport-velocity shifting with
 //! `modified_euler_reuse` (one right-hand side and one shift pass per step).

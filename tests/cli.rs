@@ -303,3 +303,81 @@ fn every_shipped_scene_passes_check() {
         assert!(stdout(&output).contains("state layout"));
     }
 }
+
+/// An SPH gas sloshing in a closed box (walls on both axes, 20², Mach 0.2): summary.json
+/// counts the evaluations of each declared effect (and no other) and the wall reflections
+/// (`src/scheme/sph/walls.rs`), the same as the library reports for the same run.
+#[test]
+fn the_sph_summary_counts_declared_effects_and_wall_reflections() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene_path = dir.path().join("closed_box.toml");
+    std::fs::write(
+        &scene_path,
+        r#"
+name = "closed_box"
+dimension = 2
+t_end = 0.6
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 1.0]
+boundary = "wall"
+[initial.uniform]
+rho = 1.0
+u = [0.2, -0.15]
+p = 1.0
+gamma = 1.4
+[physics]
+eos = "ideal_gas"
+[scheme]
+kind = "sph"
+resolution = 20
+kernel = "wendland_c2"
+artificial_viscosity = {}
+[integrator]
+method = "rk4"
+cfl = 0.3
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let output = pmol(&[
+        "run",
+        &scene_path.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let summary = read_json(&out.join("summary.json"));
+
+    let scene = Scene::load(&scene_path, &[]).unwrap();
+    let (mut scheme, mut x) = scene.build().unwrap();
+    pmol_integrators::run(&mut *scheme, &mut x, &scene.run_config(), &mut ()).unwrap();
+    let reflections = summary["state_corrections"]["wall_reflections"]
+        .as_u64()
+        .unwrap();
+    eprintln!("closed box: {reflections} wall reflections");
+    assert!(reflections > 0);
+    assert_eq!(
+        summary["state_corrections"],
+        serde_json::json!(scheme
+            .state_corrections()
+            .into_iter()
+            .collect::<std::collections::BTreeMap<_, _>>())
+    );
+    let effects = summary["effect_evaluations"].as_object().unwrap();
+    let names: Vec<&str> = effects.keys().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        [
+            "artificial_viscosity",
+            "pressure_force",
+            "summation_density",
+            "thermal_energy"
+        ]
+    );
+    let rhs_evals = summary["rhs_evals"].as_u64().unwrap();
+    for (name, count) in effects {
+        // Every right-hand side, plus the one the first stable-step estimate evaluates.
+        assert_eq!(count.as_u64().unwrap(), rhs_evals + 1, "{name}");
+    }
+}

@@ -304,41 +304,13 @@ fn every_shipped_scene_passes_check() {
     }
 }
 
-/// An SPH gas sloshing in a closed box (walls on both axes, 20², Mach 0.2): summary.json
+/// An SPH gas sloshing in a closed box (`scenes/closed_box_2d_sph.toml`): summary.json
 /// counts the evaluations of each declared effect (and no other) and the wall reflections
 /// (`src/scheme/sph/walls.rs`), the same as the library reports for the same run.
 #[test]
 fn the_sph_summary_counts_declared_effects_and_wall_reflections() {
     let dir = tempfile::tempdir().unwrap();
-    let scene_path = dir.path().join("closed_box.toml");
-    std::fs::write(
-        &scene_path,
-        r#"
-name = "closed_box"
-dimension = 2
-t_end = 0.6
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 1.0]
-boundary = "wall"
-[initial.uniform]
-rho = 1.0
-u = [0.2, -0.15]
-p = 1.0
-gamma = 1.4
-[physics]
-eos = "ideal_gas"
-[scheme]
-kind = "sph"
-resolution = 20
-kernel = "wendland_c2"
-artificial_viscosity = {}
-[integrator]
-method = "rk4"
-cfl = 0.3
-"#,
-    )
-    .unwrap();
+    let scene_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/closed_box_2d_sph.toml");
     let out = dir.path().join("out");
     let output = pmol(&[
         "run",

@@ -37,30 +37,7 @@ method = "rk4"
 cfl = 0.3
 "#;
 
-const CLOSED_BOX_2D: &str = r#"
-name = "closed_box_2d"
-dimension = 2
-t_end = 0.6
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 1.0]
-boundary = "wall"
-[initial.uniform]
-rho = 1.0
-u = [0.2, -0.15]
-p = 1.0
-gamma = 1.4
-[physics]
-eos = "ideal_gas"
-[scheme]
-kind = "sph"
-resolution = 20
-kernel = "wendland_c2"
-artificial_viscosity = { alpha = 1.0, beta = 2.0, epsilon = 0.01 }
-[integrator]
-method = "rk4"
-cfl = 0.3
-"#;
+const CLOSED_BOX_2D: &str = include_str!("../scenes/closed_box_2d_sph.toml");
 
 /// Records, over the outputs of a run, the extreme positions of the moving particles.
 struct Extremes<const D: usize> {

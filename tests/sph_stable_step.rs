@@ -87,6 +87,8 @@ fn expected_bounds(scheme: &mut SphScheme<1>, x: &[f64], nu: Option<f64>) -> [f6
 fn check(amplitude: f64, gravity: Option<f64>, nu: Option<f64>, limit: &str) {
     let (mut scheme, x) = gas(amplitude, gravity, nu);
     let bounds = expected_bounds(&mut scheme, &x, nu);
+    // A scheme whose right-hand side has not run yet, so that its force bound evaluates F
+    // itself (`timestep.rs`) instead of reading the rates `expected_bounds` left behind.
     let (mut fresh, x) = gas(amplitude, gravity, nu);
     let step = fresh.stable_step(0.0, &x).unwrap();
     let names = ["cfl", "force", "viscous"];
